@@ -1,0 +1,67 @@
+cmake_minimum_required(VERSION 3.25)
+project(adea VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(ADEA_NATIVE "Build for the host's instruction set (-march=native)" ON)
+set(ADEA_SANITIZE "" CACHE STRING "Sanitizer build: '', 'address' (ASan+UBSan) or 'thread' (TSan)")
+
+# Every executable in build/bin, whatever folder defines it.
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+
+# Warnings are errors in our code; generated protobuf code gets its own target without -Werror.
+set(ADEA_WARNINGS -Wall -Wextra -Wpedantic -Werror)
+# No fused multiply-add contraction: results must not depend on which instruction set the
+# compiler picked, so that a run is the same bytes on any x86-64 (and in the batched evaluator).
+add_compile_options(-ffp-contract=off)
+if(ADEA_NATIVE AND NOT ADEA_SANITIZE)
+  add_compile_options(-march=native)
+endif()
+
+if(ADEA_SANITIZE STREQUAL "address")
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  add_link_options(-fsanitize=address,undefined)
+elseif(ADEA_SANITIZE STREQUAL "thread")
+  add_compile_options(-fsanitize=thread -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=thread)
+elseif(ADEA_SANITIZE)
+  message(FATAL_ERROR "ADEA_SANITIZE must be '', 'address' or 'thread', not '${ADEA_SANITIZE}'")
+endif()
+
+find_package(Threads REQUIRED)
+find_package(Protobuf REQUIRED)
+find_package(Boost 1.74 REQUIRED COMPONENTS fiber context)
+find_package(Eigen3 REQUIRED NO_MODULE)
+find_package(SQLite3 REQUIRED)
+find_package(GTest REQUIRED)
+find_package(benchmark REQUIRED)
+
+# adea_add_library(name SOURCES...): a library of ours, warnings as errors, included from the root.
+function(adea_add_library name)
+  add_library(${name} STATIC ${ARGN})
+  target_include_directories(${name} PUBLIC ${PROJECT_SOURCE_DIR})
+  target_compile_options(${name} PRIVATE ${ADEA_WARNINGS})
+endfunction()
+
+function(adea_add_executable name)
+  add_executable(${name} ${ARGN})
+  target_compile_options(${name} PRIVATE ${ADEA_WARNINGS})
+endfunction()
+
+enable_testing()
+include(GoogleTest)
+
+add_subdirectory(proto)
+add_subdirectory(sim)
+add_subdirectory(runtime)
+add_subdirectory(hal)
+add_subdirectory(actors)
+add_subdirectory(apps)
+add_subdirectory(tests)
+add_subdirectory(bench)

@@ -1,0 +1,41 @@
+# ADEA: the two commands a newcomer needs are `make run` and `make test`.
+# Both install what is missing (scripts/install-deps.sh), configure and build into build/.
+.PHONY: all deps build run test asan tsan bench format clean
+
+all: build
+
+deps:
+	./scripts/install-deps.sh
+
+build: deps
+	cmake --preset default
+	cmake --build --preset default
+
+# Until the paper's experiment exists, `make run` runs the most complete thing that works.
+run: build
+	./scripts/run-default.sh
+
+test: build
+	ctest --preset default
+
+# ASan + UBSan build of all tests, in build-asan/.
+asan: deps
+	cmake --preset asan
+	cmake --build --preset asan
+	ctest --preset asan
+
+# TSan build of the runtime tests (ctest label "runtime"), in build-tsan/.
+tsan: deps
+	cmake --preset tsan
+	cmake --build --preset tsan
+	ctest --preset tsan
+
+bench: build
+	./build/bin/bench_sim
+	./build/bin/bench_runtime
+
+format:
+	find apps actors bench hal runtime sim tests -name '*.cpp' -o -name '*.hpp' | xargs clang-format -i
+
+clean:
+	rm -rf build build-asan build-tsan
