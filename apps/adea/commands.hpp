@@ -1,0 +1,17 @@
+#pragma once
+// The subcommands of `adea`. Each lives in its own cmd_<name>.cpp with its option table.
+#include <string>
+#include <vector>
+
+#include "apps/cli/options.hpp"
+
+namespace adea::app {
+
+struct Command {
+  cli::CommandSpec spec;
+  int (*run)(const cli::ParsedOptions& options);
+};
+
+const Command& evaluate_command();
+
+} // namespace adea::app

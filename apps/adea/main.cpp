@@ -1,0 +1,66 @@
+// adea: the research command line. `adea <command> --help` describes each command.
+#include <cstdio>
+#include <exception>
+#include <string>
+#include <vector>
+
+#include "apps/adea/commands.hpp"
+#include "sim/config_error.hpp"
+
+namespace {
+
+const std::vector<const adea::app::Command*>& commands() {
+  static const std::vector<const adea::app::Command*> all{&adea::app::evaluate_command()};
+  return all;
+}
+
+void print_usage(std::FILE* out) {
+  std::fprintf(out, "usage: adea <command> [options]\n\n"
+                    "Accelerated Distributed Evolutionary Algorithm (O'Dowd, Winfield, Studley "
+                    "2010) on virtual e-pucks.\n\ncommands:\n");
+  for (const auto* c : commands()) {
+    std::string summary = c->spec.summary.substr(0, c->spec.summary.find('.') + 1);
+    std::fprintf(out, "  %-10s %s\n", c->spec.name.c_str(), summary.c_str());
+  }
+  std::fprintf(out, "\n'adea <command> --help' lists a command's options.\n");
+}
+
+} // namespace
+
+int main(int argc, char** argv) {
+  std::vector<std::string> args(argv + 1, argv + argc);
+  if (args.empty() || args[0] == "--help" || args[0] == "-h" || args[0] == "help") {
+    print_usage(args.empty() ? stderr : stdout);
+    return args.empty() ? 2 : 0;
+  }
+  const adea::app::Command* command = nullptr;
+  for (const auto* c : commands()) {
+    if (c->spec.name == args[0]) {
+      command = c;
+    }
+  }
+  if (command == nullptr) {
+    std::fprintf(stderr, "adea: unknown command '%s'\n\n", args[0].c_str());
+    print_usage(stderr);
+    return 2;
+  }
+  const std::string name = command->spec.name;
+  try {
+    const auto options = adea::cli::parse_options(command->spec, {args.begin() + 1, args.end()});
+    if (options.help_requested()) {
+      std::fputs(adea::cli::format_help(command->spec, "adea").c_str(), stdout);
+      return 0;
+    }
+    return command->run(options);
+  } catch (const adea::cli::UsageError& e) {
+    std::fprintf(stderr, "adea %s: %s\nsee 'adea %s --help'\n", name.c_str(), e.what(),
+                 name.c_str());
+    return 2;
+  } catch (const adea::sim::ConfigError& e) {
+    std::fprintf(stderr, "adea %s: bad configuration: %s\n", name.c_str(), e.what());
+    return 2;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "adea %s: error: %s\n", name.c_str(), e.what());
+    return 1;
+  }
+}

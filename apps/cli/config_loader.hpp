@@ -1,0 +1,25 @@
+#pragma once
+// The run configuration from a text-format file and `--set path=value` overrides, with errors
+// that name the file, line and field. Reading files lives here, not in sim/.
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "adea/config.pb.h"
+
+namespace adea::cli {
+
+// Reads `path` (if given) as a text-format adea.proto.Config, then applies each override
+// "a.b.c=value" (e.g. "sim.evaluation_steps=500") in order, then loads sim.sensor_table_csv (a
+// path relative to the current directory) into sim.sensor_table. Throws sim::ConfigError.
+proto::Config load_config(const std::optional<std::string>& path,
+                          const std::vector<std::string>& overrides);
+
+// Parses text-format `text` into `message`, merging; errors name `source`, line and column.
+void merge_text_format(const std::string& text, const std::string& source,
+                       google::protobuf::Message& message);
+
+// The whole file, or a ConfigError naming `field` and the path.
+std::string read_file(const std::string& path, const std::string& field);
+
+} // namespace adea::cli

@@ -1,0 +1,56 @@
+#pragma once
+// Command-line options, declared once per command: the same table parses the arguments and
+// prints --help, so the help always tells the truth.
+#include <map>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace adea::cli {
+
+// Bad command-line input: printed with the command's usage, exit status 2.
+class UsageError : public std::runtime_error {
+public:
+  using std::runtime_error::runtime_error;
+};
+
+struct OptionSpec {
+  std::string name;       // without the leading "--"
+  std::string value_name; // empty: a switch that takes no value
+  std::string help;
+  std::string default_value; // shown in --help; empty: none
+  bool repeatable = false;
+};
+
+struct CommandSpec {
+  std::string name;    // e.g. "evaluate"
+  std::string summary; // one line
+  std::vector<OptionSpec> options;
+};
+
+class ParsedOptions {
+public:
+  bool has(const std::string& name) const { return values_.count(name) != 0; }
+  // The value given, else the spec's default, else nullopt.
+  std::optional<std::string> get(const std::string& name) const;
+  std::vector<std::string> all(const std::string& name) const;
+  bool help_requested() const { return help_; }
+
+  // Typed access; a value that does not parse is a UsageError naming the option.
+  std::optional<long long> get_int(const std::string& name, long long min, long long max) const;
+  std::optional<unsigned long long> get_u64(const std::string& name) const;
+
+private:
+  friend ParsedOptions parse_options(const CommandSpec&, const std::vector<std::string>&);
+  const CommandSpec* spec_ = nullptr;
+  std::map<std::string, std::vector<std::string>> values_;
+  bool help_ = false;
+};
+
+// Accepts "--name value", "--name=value" and switches; "--help"/"-h" anywhere.
+ParsedOptions parse_options(const CommandSpec& spec, const std::vector<std::string>& args);
+
+std::string format_help(const CommandSpec& spec, const std::string& program);
+
+} // namespace adea::cli

@@ -1,0 +1,107 @@
+#include "sim/model.hpp"
+
+#include <cmath>
+#include <numbers>
+#include <string>
+
+#include "sim/config_error.hpp"
+
+namespace adea::sim {
+
+namespace {
+
+constexpr float kEpuckBodyRadiusMm = 35.0f; // e-puck.org: 70 mm diameter
+
+std::string str(double v) {
+  std::string s = std::to_string(v);
+  s.erase(s.find_last_not_of('0') + 1);
+  if (!s.empty() && s.back() == '.') {
+    s.pop_back();
+  }
+  return s;
+}
+
+// lo < value <= hi (open below) or lo <= value <= hi (closed); finite in any case.
+void check_range(const char* field, double value, double lo, double hi, bool open_below) {
+  const bool ok = std::isfinite(value) && (open_below ? value > lo : value >= lo) && value <= hi;
+  if (!ok) {
+    throw ConfigError(field, "must lie in " + std::string(open_below ? "(" : "[") + str(lo) + ", " +
+                                 str(hi) + "], is " + str(value));
+  }
+}
+
+} // namespace
+
+Model make_model(const proto::SimConfig& c) {
+  Model m;
+  check_range("arena_diameter_mm", c.arena_diameter_mm(), 0.0, 100000.0, true);
+  check_range("body_radius_mm", c.body_radius_mm(), 0.0, 1000.0, true);
+  check_range("axle_mm", c.axle_mm(), 0.0, 2.0 * c.body_radius_mm(), true);
+  check_range("max_wheel_speed_mm_s", c.max_wheel_speed_mm_s(), 0.0, 10000.0, true);
+  check_range("step_s", c.step_s(), 0.0, 1.0, true);
+  check_range("evaluation_steps", c.evaluation_steps(), 1.0, 10000000.0, false);
+  check_range("clones", c.clones(), 1.0, kMaxClones, false);
+  check_range("start_clearance_mm", c.start_clearance_mm(), 0.0, 1000.0, false);
+  check_range("sensor_aperture_deg", c.sensor_aperture_deg(), 0.0, 179.0, true);
+  check_range("sensor_noise_raw", c.sensor_noise_raw(), 0.0, c.activation_full_scale_raw(), false);
+  check_range("activation_full_scale_raw", c.activation_full_scale_raw(), 0.0, 1e6, true);
+  check_range("motor_bias", c.motor_bias(), -1.0, 1.0, false);
+
+  m.arena_radius_mm = 0.5f * c.arena_diameter_mm();
+  m.body_radius_mm = c.body_radius_mm();
+  m.axle_mm = c.axle_mm();
+  m.max_wheel_speed_mm_s = c.max_wheel_speed_mm_s();
+  m.step_s = c.step_s();
+  m.evaluation_steps = c.evaluation_steps();
+  m.clones = c.clones();
+  m.start_clearance_mm = c.start_clearance_mm();
+  m.sensor_noise_raw = c.sensor_noise_raw();
+  m.activation_full_scale_raw = c.activation_full_scale_raw();
+  m.activation_per_raw = 1.0f / m.activation_full_scale_raw;
+  m.motor_bias = c.motor_bias();
+  m.fitness = c.fitness() == proto::FITNESS_AVERAGE_OF_PRODUCTS
+                  ? FitnessReading::average_of_products
+                  : FitnessReading::product_of_averages;
+
+  // Random placement must be able to succeed quickly: the clones' footprints (with clearance)
+  // may cover at most a third of the free disc. Beyond that rejection sampling could stall.
+  const double footprint = m.body_radius_mm + 0.5 * m.start_clearance_mm;
+  const double free_radius = m.arena_radius_mm - m.body_radius_mm - m.start_clearance_mm;
+  if (free_radius <= 0.0 ||
+      m.clones * footprint * footprint > (m.arena_radius_mm * m.arena_radius_mm) / 3.0) {
+    throw ConfigError("clones", std::to_string(m.clones) + " bodies of radius " +
+                                    str(m.body_radius_mm) + " mm do not fit an arena of diameter " +
+                                    str(c.arena_diameter_mm()) + " mm with clearance " +
+                                    str(m.start_clearance_mm) + " mm");
+  }
+
+  if (c.sensor_table_size() > 0) {
+    std::vector<SensorTablePoint> points;
+    for (const auto& p : c.sensor_table()) {
+      points.push_back({p.distance_mm(), p.raw(), p.noise()});
+    }
+    m.sensor_table = SensorTable(std::move(points), m.activation_full_scale_raw);
+  } else if (m.activation_full_scale_raw < 4095.0f) {
+    throw ConfigError("activation_full_scale_raw",
+                      "is below the default table's largest reading 4095; give a sensor_table");
+  }
+
+  const double half = 0.5 * c.sensor_aperture_deg() * std::numbers::pi / 180.0;
+  m.cos_half_aperture = static_cast<float>(std::cos(half));
+  float reach = 0.0f;
+  for (int k = 0; k < epuck::kControllerInputs; ++k) {
+    const auto& mount = epuck::kAllSensors[epuck::kInputSensorIndex[k]];
+    const double a = mount.angle_deg * std::numbers::pi / 180.0;
+    auto& s = m.sensors[k];
+    // The mounts are the e-puck's (radius 35 mm); a body of another size carries them scaled.
+    s.position_mm = (m.body_radius_mm / kEpuckBodyRadiusMm) * mount.position_mm;
+    s.axis = {static_cast<float>(std::cos(a)), static_cast<float>(std::sin(a))};
+    s.left_edge = {static_cast<float>(std::cos(a + half)), static_cast<float>(std::sin(a + half))};
+    s.right_edge = {static_cast<float>(std::cos(a - half)), static_cast<float>(std::sin(a - half))};
+    reach = std::max(reach, std::sqrt(norm2(s.position_mm)));
+  }
+  m.sensor_reach_mm = reach + m.sensor_table.range_mm();
+  return m;
+}
+
+} // namespace adea::sim

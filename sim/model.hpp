@@ -1,0 +1,60 @@
+#pragma once
+// The embedded simulator's parameters, validated and compiled from proto::SimConfig into the
+// plain numbers the hot loop reads. Build one with make_model(); it never changes afterwards.
+#include <array>
+#include <cstdint>
+
+#include "adea/sim_config.pb.h"
+#include "sim/epuck.hpp"
+#include "sim/sensor_table.hpp"
+#include "sim/vec2.hpp"
+
+namespace adea::sim {
+
+inline constexpr int kGenomeLength = 10; // the paper's network has 10 weights (II-C)
+inline constexpr std::uint32_t kMaxClones = 16;
+
+enum class FitnessReading { product_of_averages, average_of_products };
+
+// One controller input sensor in the body frame, with the edges of its triangular field of view.
+struct SensorGeometry {
+  Vec2 position_mm;
+  Vec2 axis;       // unit vector along the sensor's heading
+  Vec2 left_edge;  // axis rotated by +half aperture
+  Vec2 right_edge; // axis rotated by -half aperture
+};
+
+struct Model {
+  float arena_radius_mm = 300.0f;
+  float body_radius_mm = 35.0f;
+  float axle_mm = 53.0f;
+  float max_wheel_speed_mm_s = 128.0f;
+  float step_s = 0.04f;
+  std::uint32_t evaluation_steps = 1500;
+  std::uint32_t clones = 4;
+  float start_clearance_mm = 5.0f;
+
+  float cos_half_aperture = 0.0f;
+  std::array<SensorGeometry, epuck::kControllerInputs> sensors{};
+  // Distance from a body's centre beyond which none of its sensors can see anything.
+  float sensor_reach_mm = 0.0f;
+  SensorTable sensor_table = SensorTable::epuck_default();
+  float sensor_noise_raw = 20.0f;
+  float activation_full_scale_raw = 4095.0f;
+  float activation_per_raw = 1.0f / 4095.0f; // 1 / activation_full_scale_raw
+
+  float motor_bias = 0.3f;
+  FitnessReading fitness = FitnessReading::product_of_averages;
+};
+
+// Validates every field of `config` and builds the model. Throws ConfigError naming the field and
+// the offending value. `sensor_table_csv` must already have been read into `sensor_table` by the
+// caller (sim/ does no I/O); a config that still names a CSV file is accepted and the name ignored.
+Model make_model(const proto::SimConfig& config);
+
+// The default model: the paper's parameters.
+inline Model default_model() {
+  return make_model(proto::SimConfig{});
+}
+
+} // namespace adea::sim

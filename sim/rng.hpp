@@ -1,0 +1,87 @@
+#pragma once
+// Seeded random streams. Every stream is derived from (run seed, robot, purpose, counter) so that
+// results never depend on threads, time, addresses or iteration order (../shared/design.md).
+#include <cstdint>
+
+namespace adea::sim {
+
+// What a stream is for. Values are part of the reproducibility contract: never renumber.
+enum class StreamPurpose : std::uint64_t {
+  evaluation = 1,     // one embedded evaluation: start poses, then sensor noise
+  ga_init = 2,        // initial population
+  ga_mutation = 3,    // mutation of one generation's children
+  ga_evaluation = 4,  // seeds of one generation's evaluations
+  world = 5,          // the virtual world's noise and start poses
+  ir_loss = 6,        // packet loss on the virtual IR medium
+  experiment_run = 7, // seeds of an experiment's runs
+};
+
+// SplitMix64 finaliser (Steele, Lea, Flood 2014): a bijective 64-bit mixer.
+constexpr std::uint64_t mix64(std::uint64_t z) {
+  z += 0x9e3779b97f4a7c15ULL;
+  z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
+  z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
+  return z ^ (z >> 31);
+}
+
+// The seed of the stream (seed, robot, purpose, counter).
+constexpr std::uint64_t derive_seed(std::uint64_t seed, std::uint64_t robot, StreamPurpose purpose,
+                                    std::uint64_t counter = 0) {
+  std::uint64_t h = mix64(seed);
+  h = mix64(h ^ robot);
+  h = mix64(h ^ static_cast<std::uint64_t>(purpose));
+  return mix64(h ^ counter);
+}
+
+// xoshiro256+ (Blackman and Vigna 2018): fast, and good in its upper bits, which are all we use.
+__extension__ typedef unsigned __int128 uint128; // GCC and Clang; -Wpedantic-clean
+
+class Rng {
+public:
+  explicit constexpr Rng(std::uint64_t seed) {
+    for (auto& word : s_) {
+      seed = mix64(seed);
+      word = seed;
+    }
+  }
+
+  constexpr std::uint64_t next_u64() {
+    const std::uint64_t result = s_[0] + s_[3];
+    const std::uint64_t t = s_[1] << 17;
+    s_[2] ^= s_[0];
+    s_[3] ^= s_[1];
+    s_[1] ^= s_[2];
+    s_[0] ^= s_[3];
+    s_[2] ^= t;
+    s_[3] = (s_[3] << 45) | (s_[3] >> 19);
+    return result;
+  }
+
+  // Uniform in [0, 1), 24 bits: exactly representable in a float.
+  constexpr float uniform01() {
+    return static_cast<float>(next_u64() >> 40) * (1.0f / 16777216.0f);
+  }
+  // Uniform in [lo, hi).
+  constexpr float uniform(float lo, float hi) { return lo + (hi - lo) * uniform01(); }
+  // Two independent uniforms in [0, 1) from one draw: bits 40..63 and 16..39 (xoshiro256+'s
+  // weak bits are its lowest few, which neither uses).
+  constexpr void uniform01_pair(float& a, float& b) {
+    const std::uint64_t x = next_u64();
+    a = static_cast<float>(x >> 40) * (1.0f / 16777216.0f);
+    b = static_cast<float>((x >> 16) & 0xffffffu) * (1.0f / 16777216.0f);
+  }
+  // Uniform in [0, 1), 53 bits.
+  constexpr double uniform01_double() {
+    return static_cast<double>(next_u64() >> 11) * (1.0 / 9007199254740992.0);
+  }
+  // Uniform integer in [0, n), n > 0 (Lemire's multiply-shift; the bias is below 2^-32 for n <
+  // 2^32).
+  constexpr std::uint64_t below(std::uint64_t n) {
+    return static_cast<std::uint64_t>((static_cast<uint128>(next_u64()) * n) >> 64);
+  }
+
+private:
+  std::uint64_t s_[4]{};
+};
+
+} // namespace adea::sim
