@@ -5,5 +5,7 @@ adea_add_library(adea_sim
   kinematics.cpp
   model.cpp
   sensor_geometry.cpp
-  sensor_table.cpp)
+  genetic_algorithm.cpp
+  sensor_table.cpp
+  world_physics.cpp)
 target_link_libraries(adea_sim PUBLIC adea_proto)

@@ -11,26 +11,22 @@ namespace adea::sim {
 namespace {
 
 constexpr float kEpuckBodyRadiusMm = 35.0f; // e-puck.org: 70 mm diameter
-
-std::string str(double v) {
-  std::string s = std::to_string(v);
-  s.erase(s.find_last_not_of('0') + 1);
-  if (!s.empty() && s.back() == '.') {
-    s.pop_back();
-  }
-  return s;
-}
-
-// lo < value <= hi (open below) or lo <= value <= hi (closed); finite in any case.
-void check_range(const char* field, double value, double lo, double hi, bool open_below) {
-  const bool ok = std::isfinite(value) && (open_below ? value > lo : value >= lo) && value <= hi;
-  if (!ok) {
-    throw ConfigError(field, "must lie in " + std::string(open_below ? "(" : "[") + str(lo) + ", " +
-                                 str(hi) + "], is " + str(value));
-  }
-}
+constexpr float kSensorRawMax = 4095.0f;    // the proximity sensors' 12-bit converter
 
 } // namespace
+
+SensorGeometry make_sensor_geometry(const epuck::SensorMount& mount, float body_radius_mm,
+                                    double half_aperture_rad) {
+  const double a = mount.angle_deg * std::numbers::pi / 180.0;
+  const double half = half_aperture_rad;
+  SensorGeometry s;
+  // The mounts are the e-puck's (radius 35 mm); a body of another size carries them scaled.
+  s.position_mm = (body_radius_mm / kEpuckBodyRadiusMm) * mount.position_mm;
+  s.axis = {static_cast<float>(std::cos(a)), static_cast<float>(std::sin(a))};
+  s.left_edge = {static_cast<float>(std::cos(a + half)), static_cast<float>(std::sin(a + half))};
+  s.right_edge = {static_cast<float>(std::cos(a - half)), static_cast<float>(std::sin(a - half))};
+  return s;
+}
 
 Model make_model(const proto::SimConfig& c) {
   Model m;
@@ -43,7 +39,7 @@ Model make_model(const proto::SimConfig& c) {
   check_range("clones", c.clones(), 1.0, kMaxClones, false);
   check_range("start_clearance_mm", c.start_clearance_mm(), 0.0, 1000.0, false);
   check_range("sensor_aperture_deg", c.sensor_aperture_deg(), 0.0, 179.0, true);
-  check_range("sensor_noise_raw", c.sensor_noise_raw(), 0.0, c.activation_full_scale_raw(), false);
+  check_range("sensor_noise_raw", c.sensor_noise_raw(), 0.0, kSensorRawMax, false);
   check_range("activation_full_scale_raw", c.activation_full_scale_raw(), 0.0, 1e6, true);
   check_range("motor_bias", c.motor_bias(), -1.0, 1.0, false);
 
@@ -70,9 +66,10 @@ Model make_model(const proto::SimConfig& c) {
   if (free_radius <= 0.0 ||
       m.clones * footprint * footprint > (m.arena_radius_mm * m.arena_radius_mm) / 3.0) {
     throw ConfigError("clones", std::to_string(m.clones) + " bodies of radius " +
-                                    str(m.body_radius_mm) + " mm do not fit an arena of diameter " +
-                                    str(c.arena_diameter_mm()) + " mm with clearance " +
-                                    str(m.start_clearance_mm) + " mm");
+                                    format_number(m.body_radius_mm) +
+                                    " mm do not fit an arena of diameter " +
+                                    format_number(c.arena_diameter_mm()) + " mm with clearance " +
+                                    format_number(m.start_clearance_mm) + " mm");
   }
 
   if (c.sensor_table_size() > 0) {
@@ -80,24 +77,16 @@ Model make_model(const proto::SimConfig& c) {
     for (const auto& p : c.sensor_table()) {
       points.push_back({p.distance_mm(), p.raw(), p.noise()});
     }
-    m.sensor_table = SensorTable(std::move(points), m.activation_full_scale_raw);
-  } else if (m.activation_full_scale_raw < 4095.0f) {
-    throw ConfigError("activation_full_scale_raw",
-                      "is below the default table's largest reading 4095; give a sensor_table");
+    m.sensor_table = SensorTable(std::move(points), kSensorRawMax);
   }
 
   const double half = 0.5 * c.sensor_aperture_deg() * std::numbers::pi / 180.0;
   m.cos_half_aperture = static_cast<float>(std::cos(half));
   float reach = 0.0f;
   for (int k = 0; k < epuck::kControllerInputs; ++k) {
-    const auto& mount = epuck::kAllSensors[epuck::kInputSensorIndex[k]];
-    const double a = mount.angle_deg * std::numbers::pi / 180.0;
     auto& s = m.sensors[k];
-    // The mounts are the e-puck's (radius 35 mm); a body of another size carries them scaled.
-    s.position_mm = (m.body_radius_mm / kEpuckBodyRadiusMm) * mount.position_mm;
-    s.axis = {static_cast<float>(std::cos(a)), static_cast<float>(std::sin(a))};
-    s.left_edge = {static_cast<float>(std::cos(a + half)), static_cast<float>(std::sin(a + half))};
-    s.right_edge = {static_cast<float>(std::cos(a - half)), static_cast<float>(std::sin(a - half))};
+    s = make_sensor_geometry(epuck::kAllSensors[epuck::kInputSensorIndex[k]], m.body_radius_mm,
+                             half);
     reach = std::max(reach, std::sqrt(norm2(s.position_mm)));
   }
   m.sensor_reach_mm = reach + m.sensor_table.range_mm();

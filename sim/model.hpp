@@ -24,6 +24,12 @@ struct SensorGeometry {
   Vec2 right_edge; // axis rotated by -half aperture
 };
 
+// `mount` (an e-puck sensor, ../shared/epuck.md) on a body of `body_radius_mm`, its mount
+// position scaled from the e-puck's 35 mm radius, with a field of view of half aperture
+// `half_aperture_rad`. Shared by the embedded model (6 sensors) and the world (all 8).
+SensorGeometry make_sensor_geometry(const epuck::SensorMount& mount, float body_radius_mm,
+                                    double half_aperture_rad);
+
 struct Model {
   float arena_radius_mm = 300.0f;
   float body_radius_mm = 35.0f;
@@ -40,8 +46,8 @@ struct Model {
   float sensor_reach_mm = 0.0f;
   SensorTable sensor_table = SensorTable::epuck_default();
   float sensor_noise_raw = 20.0f;
-  float activation_full_scale_raw = 4095.0f;
-  float activation_per_raw = 1.0f / 4095.0f; // 1 / activation_full_scale_raw
+  float activation_full_scale_raw = 500.0f;
+  float activation_per_raw = 1.0f / 500.0f; // 1 / activation_full_scale_raw
 
   float motor_bias = 0.3f;
   FitnessReading fitness = FitnessReading::product_of_averages;

@@ -1,7 +1,9 @@
 #pragma once
 // Seeded random streams. Every stream is derived from (run seed, robot, purpose, counter) so that
 // results never depend on threads, time, addresses or iteration order (../shared/design.md).
+#include <cmath>
 #include <cstdint>
+#include <numbers>
 
 namespace adea::sim {
 
@@ -74,6 +76,15 @@ public:
   constexpr double uniform01_double() {
     return static_cast<double>(next_u64() >> 11) * (1.0 / 9007199254740992.0);
   }
+  // Standard Gaussian N(0, 1): Box-Muller (Box and Muller 1958) from two 53-bit uniforms. The
+  // partner value sin(2 pi u2) is discarded so that the generator keeps no hidden cache: every
+  // draw costs exactly two next_u64() calls and a stream's position is its only state.
+  double normal_double() {
+    const double u1 = 1.0 - uniform01_double(); // (0, 1]: log() stays finite
+    const double u2 = uniform01_double();
+    return std::sqrt(-2.0 * std::log(u1)) * std::cos(2.0 * std::numbers::pi * u2);
+  }
+  float normal() { return static_cast<float>(normal_double()); }
   // Uniform integer in [0, n), n > 0 (Lemire's multiply-shift; the bias is below 2^-32 for n <
   // 2^32).
   constexpr std::uint64_t below(std::uint64_t n) {

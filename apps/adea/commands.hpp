@@ -13,5 +13,6 @@ struct Command {
 };
 
 const Command& evaluate_command();
+const Command& evolve_command();
 
 } // namespace adea::app

@@ -10,7 +10,8 @@
 namespace {
 
 const std::vector<const adea::app::Command*>& commands() {
-  static const std::vector<const adea::app::Command*> all{&adea::app::evaluate_command()};
+  static const std::vector<const adea::app::Command*> all{&adea::app::evaluate_command(),
+                                                               &adea::app::evolve_command()};
   return all;
 }
 

@@ -1,0 +1,85 @@
+#include "actors/ga_actor.hpp"
+
+#include <chrono>
+
+#include "actors/genome_codec.hpp"
+#include "runtime/runtime.hpp"
+
+namespace adea::actors {
+
+namespace {
+
+double seconds(runtime::Time t) { return std::chrono::duration<double>(t).count(); }
+
+} // namespace
+
+GaActor::GaActor(GaActorConfig config) : config_(std::move(config)) {
+  sim::Rng rng(sim::derive_seed(config_.seed, config_.robot, sim::StreamPurpose::ga_init));
+  population_ = sim::initial_population(config_.params, rng);
+  on<proto::StartEvolution>(
+      [this](proto::StartEvolution&&, runtime::Context& ctx) { start_generation(ctx); });
+  on<proto::GenerationEvaluated>([this](proto::GenerationEvaluated&& m, runtime::Context& ctx) {
+    generation_evaluated(std::move(m), ctx);
+  });
+}
+
+void GaActor::start_generation(runtime::Context& ctx) {
+  generation_start_ = ctx.now();
+  proto::EvaluateGeneration request;
+  request.set_generation(generation_);
+  const auto n = static_cast<std::uint64_t>(population_.size());
+  for (std::uint64_t i = 0; i < n; ++i) {
+    *request.add_genomes() = to_msg(population_[i]);
+    // Every evaluation has its own stream: fresh start poses for every genome, elites included.
+    request.add_seeds(sim::derive_seed(config_.seed, config_.robot,
+                                       sim::StreamPurpose::ga_evaluation, generation_ * n + i));
+  }
+  ctx.send(config_.sim_pool, std::move(request));
+}
+
+void GaActor::generation_evaluated(proto::GenerationEvaluated&& result, runtime::Context& ctx) {
+  std::vector<float> utilities;
+  for (const auto& o : result.outcomes()) {
+    utilities.push_back(o.utility());
+  }
+  const auto order = sim::rank_by_utility(utilities);
+  double sum = 0.0;
+  for (float u : utilities) {
+    sum += u;
+  }
+
+  proto::GenerationReport report;
+  report.set_robot(config_.robot);
+  report.set_generation(generation_);
+  report.set_best_utility(utilities[order[0]]);
+  report.set_mean_utility(static_cast<float>(sum / static_cast<double>(utilities.size())));
+  *report.mutable_best_genome() = to_msg(population_[order[0]]);
+  report.set_t_start_s(seconds(generation_start_));
+  report.set_t_end_s(seconds(ctx.now()));
+  report.set_simulated_steps(result.simulated_steps());
+  for (const auto& genome : population_) {
+    *report.add_genomes() = to_msg(genome);
+  }
+  *report.mutable_outcomes() = std::move(*result.mutable_outcomes());
+  if (config_.observer) {
+    ctx.send(config_.observer, std::move(report));
+  }
+
+  sim::Rng rng(sim::derive_seed(config_.seed, config_.robot, sim::StreamPurpose::ga_mutation,
+                                generation_));
+  sim::NextGeneration next = sim::select_and_mutate(config_.params, population_, utilities, rng);
+  population_ = std::move(next.genomes);
+  ++generation_;
+  if (config_.generations != 0 && generation_ >= config_.generations) {
+    proto::EvolutionFinished done;
+    done.set_robot(config_.robot);
+    done.set_generations(generation_);
+    if (config_.observer) {
+      ctx.send(config_.observer, std::move(done));
+    }
+    return;
+  }
+  start_generation(ctx);
+}
+
+} // namespace adea::actors

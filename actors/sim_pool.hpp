@@ -1,0 +1,36 @@
+#pragma once
+// The robot's simulation worker pool: evaluates a generation's genomes, one job per genome, on
+// the runtime's worker threads, and answers at the virtual instant the robot's own CPU would have
+// finished them one after the other (simulated steps / sim_rate).
+#include <memory>
+#include <vector>
+
+#include "adea/evolution.pb.h"
+#include "runtime/actor.hpp"
+#include "sim/model.hpp"
+
+namespace adea::actors {
+
+struct SimPoolConfig {
+  std::shared_ptr<const sim::Model> model;
+  float sim_rate_steps_per_s = 150.0f;
+  // Answer only once the generation's virtual cost has elapsed on the runtime's clock. Always so
+  // under the virtual clock; under the real clock only to pace a desktop like the robot's board.
+  bool pace_by_cost = true;
+};
+
+class SimPool : public runtime::Actor {
+public:
+  explicit SimPool(SimPoolConfig config);
+
+private:
+  void evaluate(proto::EvaluateGeneration&& request, runtime::Context& ctx);
+  void collect(proto::EvaluationOutcome&& outcome, runtime::Context& ctx);
+
+  SimPoolConfig config_;
+  runtime::ActorRef requester_;
+  proto::GenerationEvaluated answer_;
+  std::size_t outstanding_ = 0;
+};
+
+} // namespace adea::actors

@@ -1,0 +1,96 @@
+// `adea evolve`: one robot's GA (the paper, section II-D) under the virtual clock.
+#include <cstdio>
+#include <iostream>
+
+#include "actors/evolution.hpp"
+#include "actors/genome_codec.hpp"
+#include "adea/reports.pb.h"
+#include "apps/adea/commands.hpp"
+#include "apps/cli/config_loader.hpp"
+#include "apps/cli/json.hpp"
+
+namespace adea::app {
+
+namespace {
+
+proto::GenerationSummary summarise(const proto::GenerationReport& r) {
+  proto::GenerationSummary s;
+  s.set_generation(r.generation());
+  s.set_best(r.best_utility());
+  s.set_mean(r.mean_utility());
+  s.set_virtual_time_s(r.t_end_s());
+  s.set_simulated_steps(r.simulated_steps());
+  std::uint32_t aborted = 0;
+  for (const auto& o : r.outcomes()) {
+    aborted += o.aborted() ? 1 : 0;
+  }
+  s.set_aborted_evaluations(aborted);
+  return s;
+}
+
+int run(const cli::ParsedOptions& options) {
+  actors::EvolutionOptions evo;
+  evo.config = cli::load_config(options.get("config"), options.all("set"));
+  evo.seed = *options.get_u64("seed");
+  evo.generations = static_cast<std::uint32_t>(*options.get_int("generations", 1, 1000000));
+  evo.threads = static_cast<unsigned>(*options.get_int("threads", 0, 1024));
+  const bool json = options.has("json");
+
+  if (!json) {
+    std::printf("%5s %9s %9s %12s %8s\n", "gen", "best", "mean", "virtual_s", "aborted");
+  }
+  const auto result = actors::run_evolution(evo, [&](const proto::GenerationReport& r) {
+    if (!json) {
+      const auto s = summarise(r);
+      std::printf("%5u %9.5f %9.5f %12.1f %5u/%u\n", s.generation(), static_cast<double>(s.best()),
+                  static_cast<double>(s.mean()), s.virtual_time_s(), s.aborted_evaluations(),
+                  r.outcomes_size());
+      std::fflush(stdout);
+    }
+  });
+
+  proto::EvolveReport report;
+  std::uint64_t evaluations = 0;
+  for (const auto& g : result.generations) {
+    *report.add_generations() = summarise(g);
+    evaluations += static_cast<std::uint64_t>(g.outcomes_size());
+  }
+  const auto& last = result.generations.back();
+  report.mutable_best_genome()->CopyFrom(last.best_genome().genes());
+  report.set_best_utility(last.best_utility());
+  report.set_seed(std::to_string(evo.seed));
+  report.set_threads(evo.threads);
+  report.set_evaluations(evaluations);
+  report.set_virtual_time_s(last.t_end_s());
+  if (json) {
+    std::cout << cli::to_json(report) << "\n";
+  } else {
+    std::printf("\nbest of the last generation: %.5f\n--genome %s\n",
+                static_cast<double>(last.best_utility()),
+                sim::format_genome(actors::from_msg(last.best_genome())).c_str());
+  }
+  return 0;
+}
+
+} // namespace
+
+const Command& evolve_command() {
+  static const Command command{
+      {"evolve",
+       "Evolve one robot's controller with the paper's steady-state GA in the embedded "
+       "simulator, under the virtual clock. Prints one line per generation (best and mean "
+       "utility, virtual time at its end) and the final best genome in the --genome form of "
+       "'adea evaluate'. The same seed gives the same output at any --threads.",
+       {
+           {"generations", "N", "generations to run", "30"},
+           {"seed", "S", "run seed: every random stream derives from it", "1"},
+           {"threads", "T", "worker threads for the evaluations (0: all hardware threads)", "0"},
+           {"config", "FILE", "text-format adea.proto.Config (see proto/adea/config.proto)", ""},
+           {"set", "PATH=VALUE", "override one config field, e.g. ga.mutation_rate=0.2", "", true},
+           {"json", "", "print one JSON object (generations, best_genome, ...) instead", ""},
+       }},
+      &run};
+  return command;
+}
+
+} // namespace adea::app

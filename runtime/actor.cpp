@@ -1,0 +1,112 @@
+#include "runtime/actor.hpp"
+
+#include "runtime/actor_cell.hpp"
+#include "runtime/runtime.hpp"
+
+namespace adea::runtime {
+
+ActorId ActorRef::id() const {
+  return cell_ ? cell_->id() : 0;
+}
+
+std::string_view ActorRef::name() const {
+  return cell_ ? std::string_view(cell_->name()) : std::string_view("outside");
+}
+
+void Actor::add_handler(const google::protobuf::Descriptor* type, Handler handler) {
+  for (auto& [t, h] : handlers_) {
+    if (t == type) {
+      h = std::move(handler);
+      return;
+    }
+  }
+  handlers_.emplace_back(type, std::move(handler));
+}
+
+Actor::Handler* Actor::find_handler(const google::protobuf::Descriptor* type) {
+  for (auto& [t, h] : handlers_) {
+    if (t == type) {
+      return &h;
+    }
+  }
+  return nullptr;
+}
+
+Time Context::now() const {
+  return cell_.runtime().now();
+}
+
+ActorRef Context::self() const {
+  return ActorRef(cell_.shared_from_this());
+}
+
+ActorRef Context::sender() const {
+  return current_ && current_->from ? ActorRef(current_->from->shared_from_this()) : ActorRef();
+}
+
+Runtime& Context::runtime() const {
+  return cell_.runtime();
+}
+
+void Context::send(const ActorRef& to, MessagePtr body) {
+  cell_.runtime().post(to.cell().get(),
+                       Envelope{EnvelopeKind::user, 0, &cell_, std::move(body), {}, {}}, &cell_);
+}
+
+void Context::request_erased(const ActorRef& to, MessagePtr question, Duration timeout,
+                             AnswerFn fn) {
+  const std::uint64_t id = cell_.next_request_++;
+  const TimerId timer = cell_.add_timer(timeout, Duration::zero(), [id](Context& ctx) {
+    auto& requests = ctx.cell_.requests_;
+    auto it = requests.find(id);
+    if (it != requests.end()) {
+      AnswerFn on_answer = std::move(it->second.on_answer);
+      requests.erase(it);
+      on_answer(nullptr, ctx);
+    }
+  });
+  cell_.requests_.emplace(id, ActorCell::OpenRequest{std::move(fn), timer});
+  cell_.runtime().post(to.cell().get(),
+                       Envelope{EnvelopeKind::request, id, &cell_, std::move(question), {}, {}},
+                       &cell_);
+}
+
+void Context::reply(MessagePtr body) {
+  if (current_ == nullptr || current_->kind != EnvelopeKind::request || !current_->from) {
+    throw std::logic_error("actor '" + cell_.name() +
+                           "' replied to a message that is not a "
+                           "request from an actor");
+  }
+  cell_.runtime().post(
+      current_->from, Envelope{EnvelopeKind::reply, current_->tag, &cell_, std::move(body), {}, {}},
+      &cell_);
+}
+
+TimerId Context::after(Duration delay, std::function<void(Context&)> fire) {
+  return cell_.add_timer(delay, Duration::zero(), std::move(fire));
+}
+
+TimerId Context::every(Duration period, std::function<void(Context&)> fire) {
+  if (period <= Duration::zero()) {
+    throw std::invalid_argument("every(): the period must be positive");
+  }
+  return cell_.add_timer(period, period, std::move(fire));
+}
+
+void Context::cancel(TimerId timer) {
+  cell_.cancel_timer(timer);
+}
+
+void Context::submit(Job job) {
+  cell_.runtime().submit_job(cell_.shared_from_this(), std::move(job));
+}
+
+ActorRef Context::spawn(std::string name, Factory factory, SpawnOptions options) {
+  return cell_.runtime().spawn_cell(std::move(name), std::move(factory), options, &cell_);
+}
+
+void Context::stop() {
+  cell_.stop_self_ = true;
+}
+
+} // namespace adea::runtime

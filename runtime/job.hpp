@@ -1,0 +1,27 @@
+#pragma once
+// Virtual-cost jobs: a pure computation the host runs on any worker thread, whose result reaches
+// the submitting actor as a message at virtual instant (submit time + cost).
+#include "runtime/message.hpp"
+#include "runtime/time.hpp"
+
+#include <functional>
+
+namespace adea::runtime {
+
+struct JobOutput {
+  MessagePtr result;
+  // The virtual time the computation took (e.g. steps run / sim_rate). May only be known at the
+  // end: an evaluation aborted at a collision costs less.
+  Duration cost{0};
+};
+
+struct Job {
+  // Runs on a worker thread, concurrently with the actors and other jobs: capture by value and
+  // touch no actor state.
+  std::function<JobOutput()> work;
+  // A promise that cost >= min_cost (lookahead): the virtual clock may advance to
+  // submit + min_cost while the job still runs. A job that breaks it fails (supervision).
+  Duration min_cost{0};
+};
+
+} // namespace adea::runtime

@@ -1,0 +1,60 @@
+#pragma once
+// Discrete-event time with parallel jobs of declared virtual cost (a conservative scheduler).
+//
+// Events are ordered by (time, sequence number); sequence numbers are handed out by the single
+// event-loop thread, so the order never depends on which host thread finished first. A running
+// job holds back the clock: an event may fire only if no running job could still deliver at or
+// before it, i.e. the event's key is below every running job's (submit + min_cost, seq).
+#include "runtime/clock.hpp"
+
+#include <atomic>
+#include <compare>
+#include <condition_variable>
+#include <map>
+#include <mutex>
+#include <set>
+
+namespace adea::runtime {
+
+class VirtualClock final : public Clock {
+public:
+  Time now() const override { return Time(now_.load(std::memory_order_acquire)); }
+  TimerHandle schedule(Time at, std::function<void()> fire) override;
+  void cancel(TimerHandle handle) override;
+  std::size_t pending_timers() const override;
+
+  struct JobTicket {
+    std::uint64_t seq;
+    Time submitted;
+    Duration min_cost;
+  };
+  // Event-loop thread: a job starts now; it will deliver no earlier than now + min_cost.
+  JobTicket begin_job(Duration min_cost);
+  // Any thread: the job is done; fire() runs at ticket.submitted + cost (cost >= min_cost).
+  void finish_job(const JobTicket& ticket, Duration cost, std::function<void()> fire);
+
+  enum class Step { fired, quiescent, reached_limit, interrupted };
+  // Event-loop thread: waits until the earliest event is safe, advances the clock to it and fires
+  // it. Never advances past `limit` (the clock is left at `limit` when nothing is due by then).
+  Step step(Time limit);
+  // Any thread: makes a waiting step() return `interrupted`.
+  void interrupt();
+
+private:
+  struct Key {
+    Time at;
+    std::uint64_t seq;
+    auto operator<=>(const Key&) const = default;
+  };
+
+  mutable std::mutex mutex_;
+  std::condition_variable changed_;
+  std::map<Key, std::function<void()>> events_;
+  std::map<TimerHandle, Key> timers_;
+  std::set<Key> running_jobs_; // each job's earliest possible delivery
+  std::uint64_t next_seq_ = 1;
+  bool interrupted_ = false;
+  std::atomic<Time::rep> now_{0};
+};
+
+} // namespace adea::runtime

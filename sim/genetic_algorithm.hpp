@@ -1,0 +1,67 @@
+#pragma once
+// The rules of the paper's steady-state GA (section II-D), as pure functions: ranking, rank-based
+// elitist selection, mutation, and the injection of the genome collected by infra-red.
+//
+// One generation: every member is evaluated once; members are ranked by utility (highest first,
+// ties by position, so the order never depends on anything but the utilities); the top
+// elite_count are kept, in rank order, and each of the others is overwritten by a mutated child
+// of an elite (child j of elite j mod elite_count); each gene of a child mutates with probability
+// mutation_rate. Mutation is the only variation operator.
+//
+// Injection (design.md, "when the collected genome enters"): the collected genome enters the
+// population that the next generation evaluates, after selection and mutation, in the place of
+// the member with the lowest utility, a child counting its parent's utility. Among equals the one
+// placed last is replaced, so an elite is never lost to its own copy.
+#include <cstdint>
+#include <vector>
+
+#include "adea/config.pb.h"
+#include "sim/controller.hpp"
+#include "sim/rng.hpp"
+
+namespace adea::sim {
+
+enum class MutationOperator { replace, step };
+
+struct GaParams {
+  std::uint32_t population_size = 10;
+  std::uint32_t elite_count = 5;
+  float mutation_rate = 0.14f;
+  MutationOperator mutation = MutationOperator::step;
+  float sim_rate_steps_per_s = 150.0f;
+};
+
+// Validates the config (ConfigError naming the field) and derives elite_count.
+GaParams make_ga_params(const proto::GaConfig& config);
+
+using Population = std::vector<Genome>;
+
+// Genes uniform in [-1, 1].
+Population initial_population(const GaParams& params, Rng& rng);
+
+// Member indices, best first; stable, so equal utilities keep their positions' order.
+std::vector<std::uint32_t> rank_by_utility(const std::vector<float>& utilities);
+
+// A child of `parent`: each gene mutated with probability params.mutation_rate.
+// `mutated_genes`, if given, receives how many genes changed.
+Genome mutate(const Genome& parent, const GaParams& params, Rng& rng, int* mutated_genes = nullptr);
+
+struct NextGeneration {
+  Population genomes;
+  // Per member: the utility it brings (an elite's own, a child's parent's), for injection.
+  std::vector<float> inherited_utility;
+  // Per member: the index in the previous population it comes from.
+  std::vector<std::uint32_t> parent;
+  // Per member: whether it is a mutated child (false: an elite, or an injected genome).
+  std::vector<bool> is_child;
+};
+
+// Selection and mutation of one generation.
+NextGeneration select_and_mutate(const GaParams& params, const Population& population,
+                                 const std::vector<float>& utilities, Rng& rng);
+
+// Puts `collected` in the place of the member with the lowest inherited utility (the last such
+// member among equals) and returns its index; that member's inherited utility is what it replaced.
+std::uint32_t inject(NextGeneration& next, const Genome& collected);
+
+} // namespace adea::sim

@@ -1,0 +1,400 @@
+#include "sim/world_physics.hpp"
+
+#include <algorithm>
+#include <cfloat>
+#include <cmath>
+#include <numbers>
+#include <stdexcept>
+#include <string>
+
+#include "sim/config_error.hpp"
+#include "sim/rng.hpp"
+#include "sim/sensor_geometry.hpp"
+
+namespace adea::sim {
+
+namespace {
+
+// What a world stream is for, in the top byte of its counter; the low bytes carry the tick. Part
+// of the reproducibility contract: never renumber.
+enum class WorldStream : std::uint64_t { gains = 0, placement = 1, motor = 2, sensing = 3 };
+
+constexpr std::uint64_t stream_counter(WorldStream what, std::uint64_t tick) {
+  return (static_cast<std::uint64_t>(what) << 56) | (tick & ((std::uint64_t{1} << 56) - 1));
+}
+
+// Random sequential placement of discs jams near 55 % coverage of the plane (Feder 1980) and
+// slows down well before; at 40 % of the arena's area a free spot is still found within a few
+// hundred tries, so beyond it placement is refused instead of searched for.
+constexpr double kMaxStartCoverage = 0.4;
+constexpr int kMaxPlacementTries = 1000000;
+
+// Projection passes per tick. A head-on pair or a body against the wall settles in one; bodies
+// wedged between others and the wall need a few; what is left is reverted (see step()).
+constexpr int kContactPasses = 8;
+
+float gain(Rng& rng, float sd) {
+  return std::max(0.0f, 1.0f + sd * rng.normal());
+}
+
+} // namespace
+
+WorldParams make_world_params(const proto::WorldConfig& c, const SensorTable& table) {
+  const auto check = [](const char* name, double value, double lo, double hi, bool open_below) {
+    check_range(std::string("world.") + name, value, lo, hi, open_below);
+  };
+  check("arena_diameter_mm", c.arena_diameter_mm(), 0.0, 100000.0, true);
+  check("body_radius_mm", c.body_radius_mm(), 0.0, 1000.0, true);
+  if (!(c.arena_diameter_mm() > 2.0f * c.body_radius_mm())) {
+    throw ConfigError("world.arena_diameter_mm",
+                      "must exceed the body diameter " + format_number(2.0 * c.body_radius_mm()) +
+                          ", is " + format_number(c.arena_diameter_mm()));
+  }
+  check("axle_mm", c.axle_mm(), 0.0, 2.0 * c.body_radius_mm(), true);
+  check("tick_s", c.tick_s(), 0.0, 1.0, true);
+  check("max_wheel_speed_steps_s", c.max_wheel_speed_steps_s(), 0.0, 100000.0, true);
+  check("mm_per_wheel_step", c.mm_per_wheel_step(), 0.0, 10.0, true);
+  check("sensor_noise_scale", c.sensor_noise_scale(), 0.0, 100.0, false);
+  check("sensor_aperture_deg", c.sensor_aperture_deg(), 0.0, 179.0, true);
+  check("sensor_gain_sd", c.sensor_gain_sd(), 0.0, 1.0, false);
+  check("motor_noise_sd", c.motor_noise_sd(), 0.0, 1.0, false);
+  check("wheel_gain_sd", c.wheel_gain_sd(), 0.0, 1.0, false);
+  check("ir_range_mm", c.ir_range_mm(), 0.0, 100000.0, true);
+  check("ir_message_air_time_s", c.ir_message_air_time_s(), 0.0, 1.0, true);
+  check("ir_messages_per_gene", c.ir_messages_per_gene(), 1.0, 64.0, false);
+  // A transceiver cannot start a gene before the previous one has left the air.
+  const double gene_air_time_s =
+      static_cast<double>(c.ir_message_air_time_s()) * c.ir_messages_per_gene();
+  check("ir_gene_period_s", c.ir_gene_period_s(), gene_air_time_s, 60.0, false);
+  check("ir_loss_probability", c.ir_loss_probability(), 0.0, 1.0, false);
+
+  WorldParams p;
+  p.arena_radius_mm = 0.5f * c.arena_diameter_mm();
+  p.body_radius_mm = c.body_radius_mm();
+  p.axle_mm = c.axle_mm();
+  p.tick_s = c.tick_s();
+  p.max_wheel_speed_steps_s = c.max_wheel_speed_steps_s();
+  p.mm_per_wheel_step = c.mm_per_wheel_step();
+  p.sensor_noise_scale = c.sensor_noise_scale();
+  p.table = table;
+  p.sensor_gain_sd = c.sensor_gain_sd();
+  p.motor_noise_sd = c.motor_noise_sd();
+  p.wheel_gain_sd = c.wheel_gain_sd();
+  p.ir_range_mm = c.ir_range_mm();
+  p.ir_message_air_time_s = c.ir_message_air_time_s();
+  p.ir_messages_per_gene = c.ir_messages_per_gene();
+  p.ir_gene_air_time_s = static_cast<float>(gene_air_time_s);
+  p.ir_gene_period_s = c.ir_gene_period_s();
+  p.ir_loss_probability = c.ir_loss_probability();
+
+  const double half = 0.5 * c.sensor_aperture_deg() * std::numbers::pi / 180.0;
+  p.cos_half_aperture = static_cast<float>(std::cos(half));
+  float reach = 0.0f;
+  for (std::size_t k = 0; k < p.sensors.size(); ++k) {
+    p.sensors[k] = make_sensor_geometry(epuck::kAllSensors[k], p.body_radius_mm, half);
+    reach = std::max(reach, std::sqrt(norm2(p.sensors[k].position_mm)));
+  }
+  p.sensor_reach_mm = reach + p.table.range_mm();
+  return p;
+}
+
+// ---- BodyGrid ---------------------------------------------------------------------------------
+
+void BodyGrid::reset(float half_extent_mm, float cell_mm) {
+  origin_ = -half_extent_mm;
+  inv_cell_ = 1.0f / cell_mm;
+  side_ = std::max(1, static_cast<int>(std::ceil(2.0f * half_extent_mm / cell_mm)));
+  cells_.assign(static_cast<std::size_t>(side_) * static_cast<std::size_t>(side_), {});
+}
+
+void BodyGrid::clear() {
+  for (auto& cell : cells_) {
+    cell.clear(); // keeps its capacity: rebuilding each tick allocates nothing once warm
+  }
+}
+
+int BodyGrid::coord(float v) const {
+  // Clamped in float first, so that a body pushed outside the square (or a huge query radius)
+  // lands in a border cell without overflowing the integer conversion.
+  const float c = std::clamp((v - origin_) * inv_cell_, 0.0f, static_cast<float>(side_ - 1));
+  return static_cast<int>(c);
+}
+
+void BodyGrid::insert(std::uint32_t id, Vec2 p) {
+  cells_[static_cast<std::size_t>(coord(p.y) * side_ + coord(p.x))].push_back(id);
+}
+
+void BodyGrid::rebuild(const std::vector<Pose>& poses) {
+  clear();
+  for (std::uint32_t i = 0; i < poses.size(); ++i) {
+    insert(i, poses[i].position_mm);
+  }
+}
+
+// ---- WorldPhysics -----------------------------------------------------------------------------
+
+WorldPhysics::WorldPhysics(WorldParams params, std::uint32_t robots, std::uint64_t seed)
+    : params_(std::move(params)), seed_(seed) {
+  const float radius = params_.arena_radius_mm;
+  // Bodies are separated to a hair more than touching, so that float rounding of the projection
+  // can never leave them a hair overlapping: 1 um, or a few float steps at the arena's scale.
+  contact_skin_mm_ = 1e-3f + 8.0f * radius * FLT_EPSILON;
+  // One cell per sensor reach: a body's sensing looks at the 3 x 3 cells round it.
+  grid_.reset(radius, params_.sensor_reach_mm + params_.body_radius_mm);
+
+  gains_.resize(robots);
+  for (std::uint32_t i = 0; i < robots; ++i) {
+    Rng rng(derive_seed(seed_, i, StreamPurpose::world, stream_counter(WorldStream::gains, 0)));
+    gains_[i].sensor = gain(rng, params_.sensor_gain_sd);
+    gains_[i].left = gain(rng, params_.wheel_gain_sd);
+    gains_[i].right = gain(rng, params_.wheel_gain_sd);
+  }
+  place_bodies(robots);
+  previous_ = poses_;
+  reverted_.assign(robots, 0);
+}
+
+void WorldPhysics::place_bodies(std::uint32_t robots) {
+  const float r = params_.body_radius_mm;
+  const double area_radius = params_.arena_radius_mm;
+  const auto too_dense = [&] {
+    return ConfigError("world.arena_diameter_mm",
+                       std::to_string(robots) + " bodies of radius " + format_number(r) +
+                           " mm do not fit at random into an arena of diameter " +
+                           format_number(2.0 * area_radius) + " mm (they may cover at most " +
+                           format_number(100.0 * kMaxStartCoverage) +
+                           " % of the disc their centres may occupy)");
+  };
+  // Coverage of the disc the centres may occupy: the wall wastes the rim, so this is stricter
+  // than the bodies' share of the arena's area.
+  const double centre_radius = area_radius - r;
+  if (static_cast<double>(robots) * r * r > kMaxStartCoverage * centre_radius * centre_radius) {
+    throw too_dense();
+  }
+  const float free_radius = params_.arena_radius_mm - r - contact_skin_mm_;
+  poses_.clear();
+  poses_.reserve(robots);
+  grid_.clear();
+  for (std::uint32_t i = 0; i < robots; ++i) {
+    Rng rng(derive_seed(seed_, i, StreamPurpose::world, stream_counter(WorldStream::placement, 0)));
+    for (int tries = 0;; ++tries) {
+      if (tries == kMaxPlacementTries) {
+        throw too_dense();
+      }
+      // sqrt of a uniform radius fraction: uniform over the disc's area.
+      const float d = free_radius * std::sqrt(rng.uniform01());
+      const double a = 2.0 * std::numbers::pi * rng.uniform01_double();
+      const Vec2 p{d * static_cast<float>(std::cos(a)), d * static_cast<float>(std::sin(a))};
+      if (!overlaps_any(i, p)) {
+        const double h = 2.0 * std::numbers::pi * rng.uniform01_double();
+        poses_.push_back({p, {static_cast<float>(std::cos(h)), static_cast<float>(std::sin(h))}});
+        grid_.insert(i, p);
+        break;
+      }
+    }
+  }
+}
+
+bool WorldPhysics::overlaps_any(std::uint32_t robot, Vec2 p) const {
+  const float touch = 2.0f * params_.body_radius_mm;
+  bool overlap = false;
+  grid_.for_each_near(p, touch, [&](std::uint32_t j) {
+    overlap = overlap || (j != robot && norm2(poses_[j].position_mm - p) < touch * touch);
+  });
+  return overlap;
+}
+
+void WorldPhysics::step(const std::vector<WheelSpeeds>& commands) {
+  if (commands.size() != poses_.size()) {
+    throw std::invalid_argument("WorldPhysics::step: " + std::to_string(commands.size()) +
+                                " commands for " + std::to_string(poses_.size()) + " robots");
+  }
+  previous_ = poses_;
+  const int max = params_.max_wheel_speed_steps_s;
+  for (std::uint32_t i = 0; i < poses_.size(); ++i) {
+    Rng rng(derive_seed(seed_, i, StreamPurpose::world, stream_counter(WorldStream::motor, tick_)));
+    // Drawn whatever the sd, so that switching the noise off changes no other draw.
+    const float noise_left = 1.0f + params_.motor_noise_sd * rng.normal();
+    const float noise_right = 1.0f + params_.motor_noise_sd * rng.normal();
+    const float left = static_cast<float>(std::clamp(commands[i].left_steps_s, -max, max)) *
+                       params_.mm_per_wheel_step * gains_[i].left * noise_left;
+    const float right = static_cast<float>(std::clamp(commands[i].right_steps_s, -max, max)) *
+                        params_.mm_per_wheel_step * gains_[i].right * noise_right;
+    advance_pose(poses_[i], left, right, params_.axle_mm, params_.tick_s);
+  }
+  resolve_contacts();
+  ++tick_;
+}
+
+void WorldPhysics::resolve_contacts() {
+  const std::uint32_t n = robots();
+  const float touch = 2.0f * params_.body_radius_mm;
+  const float separated = touch + contact_skin_mm_;
+  const float wall = params_.arena_radius_mm - params_.body_radius_mm;
+  const float wall_inside = wall - contact_skin_mm_;
+
+  // Projection (position-based dynamics, Jakobsen 2001): remove each contact's overlap along its
+  // normal and keep the tangential motion, which is what makes bodies slide.
+  for (int pass = 0; pass < kContactPasses; ++pass) {
+    grid_.rebuild(poses_);
+    bool moved = false;
+    for (std::uint32_t i = 0; i < n; ++i) {
+      const Vec2 centre = poses_[i].position_mm;
+      grid_.for_each_near(centre, touch, [&](std::uint32_t j) {
+        if (j <= i) {
+          return; // each pair once
+        }
+        Vec2& pi = poses_[i].position_mm;
+        Vec2& pj = poses_[j].position_mm;
+        const Vec2 between = pj - pi;
+        const float d2 = norm2(between);
+        if (!(d2 < touch * touch)) {
+          return;
+        }
+        const float d = std::sqrt(d2);
+        // Coincident centres (only ever by a freak of rounding): part along i's heading.
+        const Vec2 normal = d > 0.0f ? (1.0f / d) * between : poses_[i].heading;
+        const float overlap = separated - d;
+        // Each body gives back its share of the approach this tick: a body driven into one at
+        // rest stops against it instead of pushing it; two meeting head-on share the overlap.
+        const float ai = std::max(0.0f, dot(pi - previous_[i].position_mm, normal));
+        const float aj = std::max(0.0f, -dot(pj - previous_[j].position_mm, normal));
+        const float wi = ai + aj > 0.0f ? ai / (ai + aj) : 0.5f;
+        pi = pi - (wi * overlap) * normal;
+        pj = pj + ((1.0f - wi) * overlap) * normal;
+        moved = true;
+      });
+    }
+    // The wall last, so that a pass never ends with a body pushed through it.
+    for (std::uint32_t i = 0; i < n; ++i) {
+      Vec2& p = poses_[i].position_mm;
+      const float r2 = norm2(p);
+      if (r2 > wall * wall) {
+        p = (wall_inside / std::sqrt(r2)) * p;
+        moved = true;
+      }
+    }
+    if (!moved) {
+      break;
+    }
+  }
+
+  // The guarantee: a body still past the wall or overlapping keeps its previous position (valid,
+  // by induction) and only turns, which a disc may always do. Reverting a body can uncover an
+  // overlap with one that moved into its old place, so repeat; each round reverts at least one
+  // more body (two reverted bodies never overlap), so this ends within n rounds.
+  std::fill(reverted_.begin(), reverted_.end(), std::uint8_t{0});
+  while (true) {
+    grid_.rebuild(poses_);
+    bool any = false;
+    for (std::uint32_t i = 0; i < n; ++i) {
+      const Vec2 p = poses_[i].position_mm;
+      if (norm2(p) > wall * wall || overlaps_any(i, p)) {
+        reverted_[i] = 1;
+        any = true;
+      }
+    }
+    if (!any) {
+      break;
+    }
+    for (std::uint32_t i = 0; i < n; ++i) {
+      if (reverted_[i] != 0) {
+        poses_[i].position_mm = previous_[i].position_mm;
+      }
+    }
+  }
+}
+
+std::array<std::uint16_t, 8> WorldPhysics::sense(std::uint32_t robot) const {
+  const Pose& me = poses_.at(robot);
+  const SensorTable& table = params_.table;
+  const float range = table.range_mm();
+  const float radius = params_.arena_radius_mm;
+  const float wall_inner = radius - range;
+  Rng rng(
+      derive_seed(seed_, robot, StreamPurpose::world, stream_counter(WorldStream::sensing, tick_)));
+  std::array<std::uint16_t, 8> out{};
+  for (std::size_t k = 0; k < out.size(); ++k) {
+    const FieldOfView fov = place_sensor(params_.sensors[k], me, params_.cos_half_aperture);
+    float d = kNothingSeen;
+    if (wall_inner <= 0.0f || norm2(fov.origin) >= wall_inner * wall_inner) {
+      d = wall_distance(fov, radius, range);
+    }
+    // body_distance() culls by squared distance before any other arithmetic.
+    grid_.for_each_near(fov.origin, range + params_.body_radius_mm, [&](std::uint32_t j) {
+      if (j != robot) {
+        d = std::min(d, body_distance(fov, poses_[j].position_mm, params_.body_radius_mm, range));
+      }
+    });
+    // Drawn for every sensor, seen or not, so that sensor k always takes the k-th draw.
+    const float z = rng.normal();
+    const float raw = table.raw_at(d) * gains_[robot].sensor;
+    const float noisy = raw + table.noise_at(d) * raw * params_.sensor_noise_scale * z;
+    out[k] = static_cast<std::uint16_t>(std::lround(std::clamp(noisy, 0.0f, kRawFullScale)));
+  }
+  return out;
+}
+
+void WorldPhysics::neighbours(std::uint32_t robot, float range_mm,
+                              std::vector<std::uint32_t>& out) const {
+  out.clear();
+  const Vec2 centre = poses_.at(robot).position_mm;
+  if (!(range_mm >= 0.0f)) {
+    return;
+  }
+  grid_.for_each_near(centre, range_mm, [&](std::uint32_t j) {
+    if (j != robot && norm2(poses_[j].position_mm - centre) <= range_mm * range_mm) {
+      out.push_back(j);
+    }
+  });
+  std::sort(out.begin(), out.end()); // the grid lists by cell, callers want ids
+}
+
+Pose WorldPhysics::checked_pose(std::uint32_t robot, const Pose& pose) const {
+  const std::string who = "WorldPhysics::set_pose: robot " + std::to_string(robot);
+  const float h2 = norm2(pose.heading);
+  if (!(h2 > 0.0f) || !std::isfinite(h2)) {
+    throw std::invalid_argument(who + ": the heading must be a non-zero vector");
+  }
+  const float wall = params_.arena_radius_mm - params_.body_radius_mm;
+  if (!(norm2(pose.position_mm) <= wall * wall)) {
+    throw std::invalid_argument(who + " would cross the wall");
+  }
+  return {pose.position_mm, (1.0f / std::sqrt(h2)) * pose.heading};
+}
+
+void WorldPhysics::set_pose(std::uint32_t robot, const Pose& pose) {
+  if (robot >= robots()) {
+    throw std::invalid_argument("WorldPhysics::set_pose: no robot " + std::to_string(robot));
+  }
+  const Pose checked = checked_pose(robot, pose);
+  if (overlaps_any(robot, checked.position_mm)) {
+    throw std::invalid_argument("WorldPhysics::set_pose: robot " + std::to_string(robot) +
+                                " would overlap another body");
+  }
+  poses_[robot] = checked;
+  grid_.rebuild(poses_);
+}
+
+void WorldPhysics::set_poses(const std::vector<Pose>& poses) {
+  if (poses.size() != poses_.size()) {
+    throw std::invalid_argument("WorldPhysics::set_poses: " + std::to_string(poses.size()) +
+                                " poses for " + std::to_string(poses_.size()) + " robots");
+  }
+  std::vector<Pose> checked(poses.size());
+  for (std::uint32_t i = 0; i < poses.size(); ++i) {
+    checked[i] = checked_pose(i, poses[i]);
+  }
+  std::swap(poses_, checked);
+  grid_.rebuild(poses_);
+  for (std::uint32_t i = 0; i < poses_.size(); ++i) {
+    if (overlaps_any(i, poses_[i].position_mm)) {
+      std::swap(poses_, checked); // restore the previous layout
+      grid_.rebuild(poses_);
+      throw std::invalid_argument("WorldPhysics::set_poses: robot " + std::to_string(i) +
+                                  " would overlap another body");
+    }
+  }
+}
+
+} // namespace adea::sim

@@ -1,0 +1,155 @@
+#pragma once
+// The virtual world's physics: the stand-in for reality in virtual runs (issue 5, "The world").
+// N e-puck bodies in a circular arena, driven tick by tick by their wheel speeds; bodies collide
+// physically (they slide along the wall and along each other, and stop where they would overlap;
+// nothing ends the run). Its sensor model is deliberately not the embedded simulator's: Gaussian
+// noise from the calibration table's noise column, motor noise, and fixed robot-to-robot gains,
+// so that there is a reality gap to study. Pure computation: a function of (params, seed, the
+// commands given); every random draw comes from a stream (seed, robot, world, counter).
+#include <array>
+#include <cstdint>
+#include <vector>
+
+#include "adea/world_config.pb.h"
+#include "sim/epuck.hpp"
+#include "sim/kinematics.hpp"
+#include "sim/model.hpp"
+#include "sim/sensor_table.hpp"
+#include "sim/vec2.hpp"
+
+namespace adea::sim {
+
+inline constexpr float kRawFullScale = 4095.0f; // the proximity sensors' 12-bit converter
+
+// proto::WorldConfig validated and compiled into the numbers the tick reads.
+struct WorldParams {
+  float arena_radius_mm = 300.0f;
+  float body_radius_mm = 35.0f;
+  float axle_mm = 53.0f;
+  float tick_s = 0.04f;
+  int max_wheel_speed_steps_s = 1000;
+  float mm_per_wheel_step = epuck::kMmPerWheelStep;
+
+  float sensor_noise_scale = 1.0f;
+  float cos_half_aperture = 0.0f;
+  std::array<SensorGeometry, 8> sensors{}; // all of epuck::kAllSensors, ps0..ps7
+  // Distance from a body's centre beyond which none of its sensors can see anything.
+  float sensor_reach_mm = 0.0f;
+  SensorTable table = SensorTable::epuck_default();
+  float sensor_gain_sd = 0.05f;
+  float motor_noise_sd = 0.02f;
+  float wheel_gain_sd = 0.02f;
+
+  float ir_range_mm = 140.0f;
+  float ir_message_air_time_s = 0.031f;
+  std::uint32_t ir_messages_per_gene = 2;
+  float ir_gene_air_time_s = 0.062f; // ir_message_air_time_s * ir_messages_per_gene
+  float ir_gene_period_s = 0.124f;
+  float ir_loss_probability = 0.1f;
+};
+
+// Throws ConfigError naming the field ("world.<name>") and the value for out-of-range values.
+WorldParams make_world_params(const proto::WorldConfig& config,
+                              const SensorTable& table = SensorTable::epuck_default());
+
+struct WheelSpeeds {
+  int left_steps_s = 0;
+  int right_steps_s = 0;
+};
+
+// A uniform grid of body ids over the arena's bounding square, so that contact, sensing and
+// neighbour queries visit only the cells within reach instead of every body (the world must
+// scale to 1000 robots). Positions outside the square fall in its border cells.
+class BodyGrid {
+public:
+  void reset(float half_extent_mm, float cell_mm);
+  void clear();
+  void insert(std::uint32_t id, Vec2 p);
+  void rebuild(const std::vector<Pose>& poses);
+  // Calls f(id) for every body in the cells overlapping the square of half side `radius` round
+  // `p`: a superset of the bodies within `radius`, which the caller culls by squared distance.
+  template <class F> void for_each_near(Vec2 p, float radius, F&& f) const {
+    const int x0 = coord(p.x - radius), x1 = coord(p.x + radius);
+    const int y0 = coord(p.y - radius), y1 = coord(p.y + radius);
+    for (int y = y0; y <= y1; ++y) {
+      for (int x = x0; x <= x1; ++x) {
+        for (const std::uint32_t id : cells_[static_cast<std::size_t>(y * side_ + x)]) {
+          f(id);
+        }
+      }
+    }
+  }
+
+private:
+  int coord(float v) const;
+  float origin_ = 0.0f;
+  float inv_cell_ = 1.0f;
+  int side_ = 1;
+  std::vector<std::vector<std::uint32_t>> cells_{1};
+};
+
+class WorldPhysics {
+public:
+  // `robots` bodies at random non-overlapping poses, uniform over the free disc, placed in id
+  // order, robot i drawing from the stream (seed, i, world, placement). Each robot also draws once
+  // its sensor gain and its two wheel gains, 1 + N(0, sd) clamped at 0 (robot-to-robot
+  // differences). Throws ConfigError("world.arena_diameter_mm") when the bodies cannot fit.
+  WorldPhysics(WorldParams params, std::uint32_t robots, std::uint64_t seed);
+
+  std::uint32_t robots() const { return static_cast<std::uint32_t>(poses_.size()); }
+  const WorldParams& params() const { return params_; }
+  const Pose& pose(std::uint32_t robot) const { return poses_.at(robot); }
+  std::uint64_t tick() const { return tick_; } // ticks stepped so far
+  float sensor_gain(std::uint32_t robot) const { return gains_.at(robot).sensor; }
+
+  // One tick of params.tick_s. Each robot drives with its wheel speeds (clamped to +-max, times
+  // its wheel gains and this tick's motor noise) along the exact arc (advance_pose); then contacts
+  // are resolved by projection: overlapping bodies are separated along the line of centres, each
+  // by its share of the approach, and bodies past the wall are put back onto it, which keeps the
+  // tangential part of the motion (sliding). A body still in contact after the passes keeps its
+  // previous (valid) position and only turns. After step() no two bodies overlap and no body
+  // crosses the wall. `commands` holds one entry per robot (std::invalid_argument otherwise).
+  void step(const std::vector<WheelSpeeds>& commands);
+
+  // The 8 raw readings (ps0..ps7, 0..4095) of `robot`'s proximity sensors at the current poses:
+  // the nearest of the wall and the other bodies in each field of view, the table's raw value
+  // there times the robot's sensor gain, plus Gaussian noise of s.d. table.noise_at(d) * raw *
+  // sensor_noise_scale; clamped to [0, 4095] and rounded. The noise comes from the stream
+  // (seed, robot, world, sensing | tick): the same state gives the same readings, whatever the
+  // order or number of calls.
+  std::array<std::uint16_t, 8> sense(std::uint32_t robot) const;
+
+  // Robots (ascending ids, excluding `robot`) whose centres lie within `range_mm` of its centre.
+  void neighbours(std::uint32_t robot, float range_mm, std::vector<std::uint32_t>& out) const;
+
+  // Places one body (the heading is normalised). Throws std::invalid_argument if it would cross
+  // the wall or overlap another body, or the heading is zero.
+  void set_pose(std::uint32_t robot, const Pose& pose);
+  // Places all bodies at once (one pose per robot), so that a layout can be given whatever the
+  // current one. Throws std::invalid_argument, changing nothing, if any body would cross the wall
+  // or overlap another, or a heading is zero.
+  void set_poses(const std::vector<Pose>& poses);
+
+private:
+  struct Gains {
+    float sensor = 1.0f;
+    float left = 1.0f;
+    float right = 1.0f;
+  };
+  void place_bodies(std::uint32_t robots);
+  bool overlaps_any(std::uint32_t robot, Vec2 p) const;
+  Pose checked_pose(std::uint32_t robot, const Pose& pose) const;
+  void resolve_contacts();
+
+  WorldParams params_;
+  std::uint64_t seed_;
+  std::uint64_t tick_ = 0;
+  float contact_skin_mm_ = 0.0f;
+  std::vector<Pose> poses_;
+  std::vector<Pose> previous_;
+  std::vector<Gains> gains_;
+  BodyGrid grid_; // always holds poses_; rebuilt whenever they change
+  std::vector<std::uint8_t> reverted_;
+};
+
+} // namespace adea::sim

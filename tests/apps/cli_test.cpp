@@ -1,0 +1,132 @@
+// The command line as a researcher's script sees it: exit codes, error messages, JSON fields.
+#include <gtest/gtest.h>
+
+#include <array>
+#include <cstdio>
+#include <fstream>
+#include <string>
+
+#include <google/protobuf/util/json_util.h>
+
+#include "adea/reports.pb.h"
+
+namespace {
+
+struct Outcome {
+  int status;
+  std::string out; // stdout and stderr together
+};
+
+Outcome run(const std::string& args) {
+  const std::string cmd = std::string(ADEA_BIN_DIR) + "/adea " + args + " 2>&1";
+  FILE* pipe = popen(cmd.c_str(), "r");
+  std::string out;
+  std::array<char, 4096> buf{};
+  while (std::fgets(buf.data(), buf.size(), pipe) != nullptr) {
+    out += buf.data();
+  }
+  const int status = pclose(pipe);
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
+}
+
+const std::string kGenome = "--genome 0.5,0.5,0.5,-0.5,-0.5,-0.5,1,-1,-1,1";
+
+TEST(Cli, EvaluateJsonHasTheContractFields) {
+  const auto r = run("evaluate " + kGenome + " --seed 3 --json");
+  ASSERT_EQ(r.status, 0) << r.out;
+  adea::proto::EvaluationReport report;
+  ASSERT_TRUE(google::protobuf::util::JsonStringToMessage(r.out, &report).ok()) << r.out;
+  for (const char* field : {"\"utility\"", "\"steps_run\"", "\"aborted\"", "\"robots\"", "\"V\"",
+                            "\"dv\"", "\"p\"", "\"F\""}) {
+    EXPECT_NE(r.out.find(field), std::string::npos) << field;
+  }
+  EXPECT_EQ(report.robots_size(), 4);
+}
+
+TEST(Cli, EvaluateIsDeterministic) {
+  EXPECT_EQ(run("evaluate " + kGenome + " --seed 9 --json").out,
+            run("evaluate " + kGenome + " --seed 9 --json").out);
+}
+
+TEST(Cli, MalformedGenomesAreRejected) {
+  const auto few = run("evaluate --genome 1,2,3");
+  EXPECT_EQ(few.status, 2);
+  EXPECT_NE(few.out.find("expected 10"), std::string::npos) << few.out;
+  const auto nan = run("evaluate --genome 0,0,0,0,0,0,0,0,0,abc");
+  EXPECT_EQ(nan.status, 2);
+  EXPECT_NE(nan.out.find("not a number"), std::string::npos) << nan.out;
+  const auto big = run("evaluate --genome 0,0,0,0,0,0,0,0,0,1.5");
+  EXPECT_EQ(big.status, 2);
+  EXPECT_NE(big.out.find("[-1, 1]"), std::string::npos) << big.out;
+  EXPECT_EQ(run("evaluate").status, 2);
+}
+
+TEST(Cli, BadConfigNamesTheField) {
+  const auto unknown = run("evaluate " + kGenome + " --set sim.no_such_field=1");
+  EXPECT_EQ(unknown.status, 2);
+  EXPECT_NE(unknown.out.find("no_such_field"), std::string::npos) << unknown.out;
+  const auto range = run("evaluate " + kGenome + " --set sim.evaluation_steps=0");
+  EXPECT_EQ(range.status, 2);
+  EXPECT_NE(range.out.find("evaluation_steps"), std::string::npos) << range.out;
+  const auto missing = run("evaluate " + kGenome + " --config /nonexistent/x.textproto");
+  EXPECT_EQ(missing.status, 2);
+  EXPECT_NE(missing.out.find("/nonexistent/x.textproto"), std::string::npos) << missing.out;
+}
+
+TEST(Cli, UnknownOptionsAndCommandsFail) {
+  EXPECT_EQ(run("evaluate " + kGenome + " --bogus").status, 2);
+  EXPECT_EQ(run("frobnicate").status, 2);
+}
+
+TEST(Cli, TraceWritesOneRowPerRobotPerStep) {
+  const std::string path = ::testing::TempDir() + "/adea_trace.csv";
+  const auto r = run("evaluate " + kGenome + " --seed 3 --json --trace " + path);
+  ASSERT_EQ(r.status, 0) << r.out;
+  adea::proto::EvaluationReport report;
+  ASSERT_TRUE(google::protobuf::util::JsonStringToMessage(r.out, &report).ok());
+  std::ifstream in(path);
+  std::string line;
+  int rows = -1; // the header
+  while (std::getline(in, line)) {
+    ++rows;
+  }
+  EXPECT_EQ(rows, static_cast<int>(report.steps_run()) * 4);
+}
+
+TEST(Cli, EvolveJsonIsTheSameAtOneAndTwoThreads) {
+  const std::string args = "evolve --generations 4 --seed 5 --set sim.evaluation_steps=200 --json";
+  const auto one = run(args + " --threads 1");
+  const auto two = run(args + " --threads 2");
+  ASSERT_EQ(one.status, 0) << one.out;
+  adea::proto::EvolveReport a, b;
+  ASSERT_TRUE(google::protobuf::util::JsonStringToMessage(one.out, &a).ok()) << one.out;
+  ASSERT_TRUE(google::protobuf::util::JsonStringToMessage(two.out, &b).ok()) << two.out;
+  a.clear_threads();
+  b.clear_threads();
+  EXPECT_EQ(a.SerializeAsString(), b.SerializeAsString());
+  ASSERT_EQ(a.generations_size(), 4);
+  EXPECT_EQ(a.best_genome_size(), 10);
+  for (const char* field : {"\"generations\"", "\"generation\"", "\"best\"", "\"mean\"",
+                            "\"virtual_time_s\"", "\"best_genome\""}) {
+    EXPECT_NE(one.out.find(field), std::string::npos) << field;
+  }
+}
+
+TEST(Cli, EvolvePrintsAGenomeThatEvaluateAccepts) {
+  const auto r = run("evolve --generations 2 --seed 5 --set sim.evaluation_steps=200");
+  ASSERT_EQ(r.status, 0) << r.out;
+  const auto at = r.out.find("--genome ");
+  ASSERT_NE(at, std::string::npos) << r.out;
+  const std::string genome_arg = r.out.substr(at, r.out.find('\n', at) - at);
+  EXPECT_EQ(run("evaluate " + genome_arg).status, 0);
+}
+
+TEST(Cli, HelpListsEveryOption) {
+  const auto r = run("evolve --help");
+  EXPECT_EQ(r.status, 0);
+  for (const char* o : {"--generations", "--seed", "--threads", "--config", "--set", "--json"}) {
+    EXPECT_NE(r.out.find(o), std::string::npos) << o;
+  }
+}
+
+} // namespace

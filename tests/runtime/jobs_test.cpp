@@ -1,0 +1,168 @@
+// Virtual-cost jobs: delivered in virtual-time order whatever order the host finishes them,
+// computed in parallel, and the lookahead (min_cost) lets the clock move while they run.
+#include "tests/runtime/helpers.hpp"
+
+#include <gtest/gtest.h>
+
+#include <thread>
+
+namespace adea::runtime::testing {
+namespace {
+
+struct JobLog {
+  std::vector<std::pair<std::int64_t, std::int64_t>> delivered; // (virtual ms, value)
+  std::mutex mutex;
+  std::vector<std::int64_t> host_finish_order;
+  std::atomic<int> running{0};
+  std::atomic<int> max_running{0};
+};
+
+// Submits n jobs at t = 0: job i costs (i + 1) s of virtual time but the host takes longest for
+// the cheapest, so the host finishes them in reverse virtual order.
+class Submitter : public Actor {
+public:
+  Submitter(int n, JobLog* log) : n_(n), log_(log) {
+    on<Int64Value>([log](Int64Value&& m, Context& ctx) {
+      log->delivered.emplace_back(ms(ctx.now()), m.value());
+    });
+  }
+  void started(Context& ctx) override {
+    for (int i = 0; i < n_; ++i) {
+      ctx.submit([i, n = n_, log = log_] {
+        const int now_running = ++log->running;
+        int seen = log->max_running.load();
+        while (seen < now_running && !log->max_running.compare_exchange_weak(seen, now_running)) {
+        }
+        std::this_thread::sleep_for(std::chrono::milliseconds(30 * (n - i)));
+        --log->running;
+        {
+          std::lock_guard lock(log->mutex);
+          log->host_finish_order.push_back(i);
+        }
+        return JobOutput{box(i64(i)), std::chrono::seconds(i + 1)};
+      });
+    }
+  }
+
+private:
+  int n_;
+  JobLog* log_;
+};
+
+TEST(Jobs, DeliveredInVirtualTimeOrderWhateverTheHostFinishingOrder) {
+  Runtime rt({.threads = 4});
+  JobLog log;
+  rt.spawn<Submitter>("submitter", {}, 4, &log);
+  EXPECT_EQ(rt.run_until_quiescent(), RunResult::quiescent);
+  EXPECT_EQ(log.host_finish_order, (std::vector<std::int64_t>{3, 2, 1, 0}));
+  EXPECT_EQ(log.delivered, (std::vector<std::pair<std::int64_t, std::int64_t>>{
+                               {1000, 0}, {2000, 1}, {3000, 2}, {4000, 3}}));
+  EXPECT_EQ(rt.now(), Time(4s));
+}
+
+TEST(Jobs, JobsSubmittedAtOneInstantRunInParallel) {
+  Runtime rt({.threads = 2});
+  JobLog log;
+  rt.spawn<Submitter>("submitter", {}, 4, &log);
+  rt.run_until_quiescent();
+  EXPECT_EQ(log.max_running.load(), 2);
+  EXPECT_EQ(log.delivered.size(), 4u);
+}
+
+// A job that can finish only after a timer at 1 s has fired: possible only because it declared
+// min_cost = 5 s, which lets the clock advance to 1 s while the job still runs.
+class Lookahead : public Actor {
+public:
+  Lookahead(std::atomic<bool>* timer_fired, std::vector<std::int64_t>* log)
+      : fired_(timer_fired), log_(log) {
+    on<Int64Value>([log](Int64Value&& m, Context& ctx) {
+      log->push_back(m.value());
+      log->push_back(ms(ctx.now()));
+    });
+  }
+  void started(Context& ctx) override {
+    ctx.after(1s, [fired = fired_, log = log_](Context& c) {
+      log->push_back(ms(c.now()));
+      fired->store(true);
+    });
+    ctx.submit(
+        [fired = fired_] {
+          const auto give_up = std::chrono::steady_clock::now() + 5s;
+          while (!fired->load() && std::chrono::steady_clock::now() < give_up) {
+            std::this_thread::sleep_for(1ms);
+          }
+          return JobOutput{box(i64(fired->load() ? 1 : 0)), 6s};
+        },
+        5s);
+  }
+
+private:
+  std::atomic<bool>* fired_;
+  std::vector<std::int64_t>* log_;
+};
+
+TEST(Jobs, MinCostLetsTheClockAdvanceWhileAJobRuns) {
+  Runtime rt({.threads = 1});
+  std::atomic<bool> fired{false};
+  std::vector<std::int64_t> log;
+  rt.spawn<Lookahead>("lookahead", {}, &fired, &log);
+  rt.run_until_quiescent();
+  EXPECT_EQ(log, (std::vector<std::int64_t>{1000, 1, 6000}));
+}
+
+// Without lookahead the clock must wait: a timer at 1 s cannot fire before a job that might
+// deliver at 0.5 s has finished.
+class Conservative : public Actor {
+public:
+  Conservative(std::atomic<bool>* job_done, std::vector<std::string>* log) {
+    on<Int64Value>([log](Int64Value&&, Context& ctx) {
+      log->push_back("job@" + std::to_string(ms(ctx.now())));
+    });
+    job_done_ = job_done;
+    log_ = log;
+  }
+  void started(Context& ctx) override {
+    ctx.after(1s, [done = job_done_, log = log_](Context&) {
+      log->push_back(std::string("timer, job done: ") + (done->load() ? "yes" : "no"));
+    });
+    ctx.submit([done = job_done_] {
+      std::this_thread::sleep_for(50ms);
+      done->store(true);
+      return JobOutput{box(i64(0)), 2s};
+    });
+  }
+
+private:
+  std::atomic<bool>* job_done_;
+  std::vector<std::string>* log_;
+};
+
+TEST(Jobs, ClockDoesNotPassAnInstantARunningJobCouldStillReach) {
+  Runtime rt({.threads = 1});
+  std::atomic<bool> done{false};
+  std::vector<std::string> log;
+  rt.spawn<Conservative>("conservative", {}, &done, &log);
+  rt.run_until_quiescent();
+  EXPECT_EQ(log, (std::vector<std::string>{"timer, job done: yes", "job@2000"}));
+}
+
+class Failing : public Actor {
+public:
+  void started(Context& ctx) override {
+    ctx.submit([]() -> JobOutput { throw std::runtime_error("evaluation diverged"); });
+  }
+};
+
+TEST(Jobs, AJobThatThrowsIsAFailureOfItsActor) {
+  Runtime rt({.threads = 1});
+  rt.spawn<Failing>("failing");
+  try {
+    rt.run_until_quiescent();
+    FAIL() << "expected the job's exception";
+  } catch (const std::runtime_error& e) {
+    EXPECT_STREQ(e.what(), "evaluation diverged");
+  }
+}
+
+} // namespace
+} // namespace adea::runtime::testing
