@@ -2,6 +2,11 @@
 adea_add_library(adea_actors
   evolution.cpp
   ga_actor.cpp
+  ir_transceiver.cpp
+  recorder.cpp
   results_db.cpp
-  sim_pool.cpp)
-target_link_libraries(adea_actors PUBLIC adea_runtime adea_sim adea_proto SQLite::SQLite3)
+  sim_pool.cpp
+  spi_driver.cpp
+  swarm.cpp
+  world_actor.cpp)
+target_link_libraries(adea_actors PUBLIC adea_runtime adea_sim adea_hal adea_proto SQLite::SQLite3)

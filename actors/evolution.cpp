@@ -8,9 +8,9 @@
 
 namespace adea::actors {
 
-EvolutionResult run_evolution(const EvolutionOptions& options,
-                              const std::function<void(const proto::GenerationReport&)>&
-                                  on_generation) {
+EvolutionResult
+run_evolution(const EvolutionOptions& options,
+              const std::function<void(const proto::GenerationReport&)>& on_generation) {
   const auto model = std::make_shared<const sim::Model>(sim::make_model(options.config.sim()));
   const sim::GaParams params = sim::make_ga_params(options.config.ga());
 
@@ -21,21 +21,20 @@ EvolutionResult run_evolution(const EvolutionOptions& options,
 
   EvolutionResult result;
   const auto sink = rt.spawn("reports", [&] {
-    return std::make_unique<ReportSink>(ReportCallbacks{
-        [&](const proto::GenerationReport& r) {
-          result.generations.push_back(r);
-          if (on_generation) {
-            on_generation(r);
-          }
-        },
-        nullptr});
+    return std::make_unique<ReportSink>(ReportCallbacks{[&](const proto::GenerationReport& r) {
+                                                          result.generations.push_back(r);
+                                                          if (on_generation) {
+                                                            on_generation(r);
+                                                          }
+                                                        },
+                                                        nullptr});
   });
   const auto pool = rt.spawn("sim_pool", [&] {
     return std::make_unique<SimPool>(SimPoolConfig{model, params.sim_rate_steps_per_s, true});
   });
   const auto ga = rt.spawn("ga", [&] {
-    return std::make_unique<GaActor>(GaActorConfig{options.robot, options.seed, params,
-                                                   options.generations, pool, sink});
+    return std::make_unique<GaActor>(GaActorConfig{
+        options.robot, options.seed, params, options.generations, pool, sink, {}, {}});
   });
   rt.send(ga, proto::StartEvolution{});
   rt.run_until_quiescent();

@@ -22,8 +22,8 @@ struct EvolutionResult {
 };
 
 // Throws sim::ConfigError for a bad configuration.
-EvolutionResult run_evolution(const EvolutionOptions& options,
-                              const std::function<void(const proto::GenerationReport&)>&
-                                  on_generation = nullptr);
+EvolutionResult
+run_evolution(const EvolutionOptions& options,
+              const std::function<void(const proto::GenerationReport&)>& on_generation = nullptr);
 
 } // namespace adea::actors

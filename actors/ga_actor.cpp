@@ -3,13 +3,16 @@
 #include <chrono>
 
 #include "actors/genome_codec.hpp"
+#include "adea/records.pb.h"
 #include "runtime/runtime.hpp"
 
 namespace adea::actors {
 
 namespace {
 
-double seconds(runtime::Time t) { return std::chrono::duration<double>(t).count(); }
+double seconds(runtime::Time t) {
+  return std::chrono::duration<double>(t).count();
+}
 
 } // namespace
 
@@ -65,10 +68,62 @@ void GaActor::generation_evaluated(proto::GenerationEvaluated&& result, runtime:
     ctx.send(config_.observer, std::move(report));
   }
 
-  sim::Rng rng(sim::derive_seed(config_.seed, config_.robot, sim::StreamPurpose::ga_mutation,
-                                generation_));
-  sim::NextGeneration next = sim::select_and_mutate(config_.params, population_, utilities, rng);
-  population_ = std::move(next.genomes);
+  instantiate(population_[order[0]], ctx);
+
+  sim::Rng rng(
+      sim::derive_seed(config_.seed, config_.robot, sim::StreamPurpose::ga_mutation, generation_));
+  next_ = sim::select_and_mutate(config_.params, population_, utilities, rng);
+  const bool last = config_.generations != 0 && generation_ + 1 >= config_.generations;
+  if (!config_.ir_transceiver || last) {
+    begin_next_generation(ctx);
+    return;
+  }
+  // The collected genome enters after selection and mutation, so that it is evaluated in the
+  // next generation rather than overwritten at once by an elite's child (design.md).
+  ctx.request<proto::CollectedGenome>(
+      config_.ir_transceiver, proto::CollectRequest{}, std::chrono::seconds(10),
+      [this](runtime::Reply<proto::CollectedGenome>&& reply, runtime::Context& c) {
+        if (!reply.ok()) {
+          throw std::runtime_error("GA: the IR transceiver did not answer CollectRequest");
+        }
+        upload_collected(reply.value(), c);
+        begin_next_generation(c);
+      });
+}
+
+void GaActor::instantiate(const sim::Genome& best, runtime::Context& ctx) {
+  proto::Instantiate msg;
+  *msg.mutable_genome() = to_msg(best);
+  msg.set_generation(generation_);
+  if (config_.spi_driver) {
+    ctx.send(config_.spi_driver, msg);
+  }
+  if (config_.ir_transceiver) {
+    ctx.send(config_.ir_transceiver, std::move(msg));
+  }
+}
+
+void GaActor::upload_collected(const proto::CollectedGenome& collected, runtime::Context& ctx) {
+  if (!collected.any_new()) {
+    return; // nothing arrived since the last upload: the population stays as selected
+  }
+  const sim::Genome genome = from_msg(collected.genome());
+  const std::uint32_t replaced = sim::inject(next_, genome);
+  if (config_.observer) {
+    proto::Injection record;
+    record.set_t_s(seconds(ctx.now()));
+    record.set_robot(config_.robot);
+    record.set_generation(generation_ + 1);
+    *record.mutable_genome() = collected.genome();
+    record.set_replaced_utility(next_.inherited_utility[replaced]);
+    record.set_replaced_index(replaced);
+    record.set_genes_heard(collected.genes_heard());
+    ctx.send(config_.observer, std::move(record));
+  }
+}
+
+void GaActor::begin_next_generation(runtime::Context& ctx) {
+  population_ = std::move(next_.genomes);
   ++generation_;
   if (config_.generations != 0 && generation_ >= config_.generations) {
     proto::EvolutionFinished done;

@@ -7,6 +7,7 @@
 #include <optional>
 
 #include "adea/evolution.pb.h"
+#include "adea/robot.pb.h"
 #include "runtime/actor.hpp"
 #include "sim/genetic_algorithm.hpp"
 
@@ -18,7 +19,11 @@ struct GaActorConfig {
   sim::GaParams params;
   std::uint32_t generations = 30; // 0: evolve until stopped
   runtime::ActorRef sim_pool;
-  runtime::ActorRef observer; // receives GenerationReport and EvolutionFinished
+  runtime::ActorRef observer; // receives GenerationReport, Injection and EvolutionFinished
+  // In a swarm: where the best genome is instantiated, and where the collected genome comes from.
+  // Empty for a robot evolving alone.
+  runtime::ActorRef spi_driver;
+  runtime::ActorRef ir_transceiver;
 };
 
 class GaActor : public runtime::Actor {
@@ -28,11 +33,15 @@ public:
 private:
   void start_generation(runtime::Context& ctx);
   void generation_evaluated(proto::GenerationEvaluated&& result, runtime::Context& ctx);
+  void instantiate(const sim::Genome& best, runtime::Context& ctx);
+  void upload_collected(const proto::CollectedGenome& collected, runtime::Context& ctx);
+  void begin_next_generation(runtime::Context& ctx);
 
   GaActorConfig config_;
   sim::Population population_;
   std::uint32_t generation_ = 0;
   runtime::Time generation_start_{0};
+  sim::NextGeneration next_; // selected and mutated, waiting for the collected genome
 };
 
 } // namespace adea::actors

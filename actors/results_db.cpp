@@ -50,7 +50,6 @@ CREATE TABLE IF NOT EXISTS receptions (
   value      REAL    NOT NULL
 );
 CREATE INDEX IF NOT EXISTS receptions_by_receiver ON receptions (run, receiver, t);
-CREATE INDEX IF NOT EXISTS receptions_by_sender ON receptions (run, sender, t);
 CREATE TABLE IF NOT EXISTS injections (
   run              INTEGER NOT NULL,
   t                REAL    NOT NULL,
@@ -124,7 +123,9 @@ ResultsDb& ResultsDb::operator=(ResultsDb&& other) noexcept {
   return *this;
 }
 
-ResultsDb::~ResultsDb() { close(); }
+ResultsDb::~ResultsDb() {
+  close();
+}
 
 void ResultsDb::close() noexcept {
   if (!db_) {
@@ -177,9 +178,9 @@ ResultsDb ResultsDb::open(const std::string& dir) {
   }
 
   sqlite3* raw = nullptr;
-  const int rc = sqlite3_open_v2(path.c_str(), &raw,
-                                 SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE | SQLITE_OPEN_NOMUTEX,
-                                 nullptr);
+  const int rc =
+      sqlite3_open_v2(path.c_str(), &raw,
+                      SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE | SQLITE_OPEN_NOMUTEX, nullptr);
   ResultsDb db(path, raw); // owns raw even on failure
   if (rc != SQLITE_OK) {
     db.fail("cannot open");
@@ -247,9 +248,8 @@ ResultsDb ResultsDb::open(const std::string& dir) {
        "genome) VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8)");
   prep(st.reception, "INSERT INTO receptions (run, t, sender, receiver, gene_index, value) "
                      "VALUES (?1, ?2, ?3, ?4, ?5, ?6)");
-  prep(st.injection,
-       "INSERT INTO injections (run, t, robot, generation, genome, replaced_utility, "
-       "replaced_member, genes_heard) VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8)");
+  prep(st.injection, "INSERT INTO injections (run, t, robot, generation, genome, replaced_utility, "
+                     "replaced_member, genes_heard) VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8)");
   prep(st.last_generations,
        "SELECT robot, MAX(generation) FROM generations WHERE run = ?1 GROUP BY robot");
   for (std::size_t i = 0; i < std::size(kRunTables); ++i) {
@@ -303,11 +303,10 @@ void ResultsDb::set_meta(const std::string& key, const std::string& value) {
 void ResultsDb::add_generation(std::uint32_t run, const proto::GenerationReport& report) {
   const int n = report.outcomes_size();
   if (report.genomes_size() != n) {
-    throw std::invalid_argument("results database: generation " +
-                                std::to_string(report.generation()) + " of robot " +
-                                std::to_string(report.robot()) + " has " + std::to_string(n) +
-                                " outcomes but " + std::to_string(report.genomes_size()) +
-                                " genomes");
+    throw std::invalid_argument(
+        "results database: generation " + std::to_string(report.generation()) + " of robot " +
+        std::to_string(report.robot()) + " has " + std::to_string(n) + " outcomes but " +
+        std::to_string(report.genomes_size()) + " genomes");
   }
   std::int64_t aborted = 0;
   for (int i = 0; i < n; ++i) {

@@ -19,7 +19,9 @@
 //               simulated_steps, aborted_evaluations)       PK (run, robot, generation)
 //   evaluations(run, robot, generation, member, utility, steps_run, aborted, genome)
 //                                                            PK (run, robot, generation, member)
-//   receptions(run, t, sender, receiver, gene_index, value)  index (run, receiver, t)
+//   receptions(run, t, sender, receiver, gene_index, value)  index (run, receiver, t); by sender
+//                                                            is a scan (an index costs ~1/3 more
+//                                                            per insert, the busiest table)
 //   injections(run, t, robot, generation, genome, replaced_utility, replaced_member, genes_heard)
 //                                                            index (run, robot, generation)
 //   meta(key PRIMARY KEY, value)                             config, seed, robots, version, ...
@@ -82,9 +84,9 @@ private:
   struct Statements;
   ResultsDb(std::string path, sqlite3* db);
 
-  void begin();                                 // opens the transaction if none is pending
+  void begin(); // opens the transaction if none is pending
   [[noreturn]] void fail(const std::string& what) const;
-  void check(int rc, const char* what) const;   // throws unless rc is SQLITE_OK/ROW/DONE
+  void check(int rc, const char* what) const; // throws unless rc is SQLITE_OK/ROW/DONE
   void exec(const char* sql);
   void close() noexcept;
 

@@ -9,8 +9,9 @@
 namespace adea::actors {
 
 SimPool::SimPool(SimPoolConfig config) : config_(std::move(config)) {
-  on<proto::EvaluateGeneration>(
-      [this](proto::EvaluateGeneration&& m, runtime::Context& ctx) { evaluate(std::move(m), ctx); });
+  on<proto::EvaluateGeneration>([this](proto::EvaluateGeneration&& m, runtime::Context& ctx) {
+    evaluate(std::move(m), ctx);
+  });
   on<proto::EvaluationOutcome>(
       [this](proto::EvaluationOutcome&& m, runtime::Context& ctx) { collect(std::move(m), ctx); });
 }

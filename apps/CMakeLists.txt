@@ -10,5 +10,6 @@ target_link_libraries(adea_cli PUBLIC adea_proto adea_sim)
 adea_add_executable(adea
   adea/main.cpp
   adea/cmd_evaluate.cpp
-  adea/cmd_evolve.cpp)
+  adea/cmd_evolve.cpp
+  adea/cmd_swarm.cpp)
 target_link_libraries(adea PRIVATE adea_cli adea_actors adea_sim)

@@ -108,6 +108,11 @@ bool parse_float(std::string_view s, float& out) {
 std::vector<SensorTablePoint> parse_sensor_table_csv(std::string_view text,
                                                      std::string_view source) {
   std::vector<SensorTablePoint> points;
+  // A UTF-8 byte order mark (spreadsheets write one) would make a first data row look like a
+  // header, and be skipped.
+  if (text.starts_with("\xEF\xBB\xBF")) {
+    text.remove_prefix(3);
+  }
   std::size_t line_no = 0;
   bool first_content_line = true;
   while (!text.empty()) {

@@ -24,8 +24,9 @@ constexpr std::uint64_t stream_counter(WorldStream what, std::uint64_t tick) {
 }
 
 // Random sequential placement of discs jams near 55 % coverage of the plane (Feder 1980) and
-// slows down well before; at 40 % of the arena's area a free spot is still found within a few
-// hundred tries, so beyond it placement is refused instead of searched for.
+// slows down before it. Up to 40 % of the disc the centres may occupy it stays fast (measured: 22
+// bodies in the default arena, or 1000 in a 3570 mm one, place in about a millisecond), so
+// beyond that placement is refused instead of searched for; the try cap only guards the rest.
 constexpr double kMaxStartCoverage = 0.4;
 constexpr int kMaxPlacementTries = 1000000;
 

@@ -14,5 +14,6 @@ struct Command {
 
 const Command& evaluate_command();
 const Command& evolve_command();
+const Command& swarm_command();
 
 } // namespace adea::app

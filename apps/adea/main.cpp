@@ -10,8 +10,8 @@
 namespace {
 
 const std::vector<const adea::app::Command*>& commands() {
-  static const std::vector<const adea::app::Command*> all{&adea::app::evaluate_command(),
-                                                               &adea::app::evolve_command()};
+  static const std::vector<const adea::app::Command*> all{
+      &adea::app::evaluate_command(), &adea::app::evolve_command(), &adea::app::swarm_command()};
   return all;
 }
 

@@ -303,6 +303,8 @@ TEST_F(ResultsDbTest, ProcessDyingMidTransactionKeepsExactlyTheCommittedRows) {
         }
         db.commit();
       }
+      std::ofstream((dir_ / "committed_wal_size").string())
+          << fs::file_size(file() + "-wal") << '\n';
       // Pending: a generation, an injection, a meta change and enough receptions to overflow the
       // page cache, so that uncommitted frames really reach the WAL file.
       db.add_generation(0, report(0, 2));
@@ -323,7 +325,10 @@ TEST_F(ResultsDbTest, ProcessDyingMidTransactionKeepsExactlyTheCommittedRows) {
   ASSERT_EQ(WEXITSTATUS(status), 0);
   // The pending rows did reach the disk (uncommitted WAL frames), so what follows tests that
   // readers ignore them, not merely that they stayed in the dead process's memory.
-  EXPECT_GT(fs::file_size(file() + "-wal"), 1u << 20);
+  std::uintmax_t committed_wal = 0;
+  std::ifstream((dir_ / "committed_wal_size").string()) >> committed_wal;
+  ASSERT_GT(committed_wal, 0u);
+  EXPECT_GT(fs::file_size(file() + "-wal"), committed_wal + 100000);
 
   {
     Reader rd(file());
@@ -507,7 +512,11 @@ TEST_F(ResultsDbTest, HundredThousandReceptionsInOneCommitAreFast) {
   RecordProperty("receptions_100k_ms", std::to_string(s * 1e3));
   // "Well under a second" on an idle core; the bound leaves room for a loaded machine while still
   // catching a commit or a prepare per row.
+#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
+  (void)s; // sanitizers slow SQLite several-fold: the bound means nothing there
+#else
   EXPECT_LT(s, 1.5);
+#endif
   Reader rd(file());
   EXPECT_EQ(rd.count("receptions"), kRows);
 }

@@ -228,7 +228,7 @@ TEST(SensorGeometry, WallBeyondRangeIsNotSeen) {
   EXPECT_EQ(wall_distance(fov_at({229.0f, 0.0f}, 0.0), 300.0f, 70.0f), kNothingSeen); // 71 mm
   EXPECT_NEAR(wall_distance(fov_at({231.0f, 0.0f}, 0.0), 300.0f, 70.0f), 69.0, 1e-5);
   EXPECT_EQ(wall_distance(fov_at({0.0f, 0.0f}, 37.0), 300.0f, 70.0f), kNothingSeen);
-  // Along an edge ray: 240 mm out, looking along +y: 75.8 mm along the 75-degree edge.
+  // Along an edge ray: 240 mm out, looking along +y: 128.3 mm along the 75-degree edge.
   EXPECT_EQ(wall_distance(fov_at({240.0f, 0.0f}, 90.0), 300.0f, 70.0f), kNothingSeen);
 }
 
@@ -290,7 +290,7 @@ TEST(SensorGeometry, BodyBeyondRangeIsNotSeen) {
   // At the range itself the geometry sees it, but the table reads 0 there.
   const float at_range = body_distance(fov, {105.0f, 0.0f}, 35.0f, 70.0f);
   EXPECT_EQ(SensorTable::epuck_default().raw_at(at_range), 0.0f);
-  // Off the edge, the edge ray hits 72 mm in: out of range though the disc is within reach.
+  // Off the edge, the edge ray hits 73.0 mm in: out of range though the disc is within reach.
   const float cx = static_cast<float>(100.0 * std::cos(deg(30)));
   const float cy = static_cast<float>(100.0 * std::sin(deg(30)));
   const double along = 100.0 * std::cos(deg(15)), off = 100.0 * std::sin(deg(15));

@@ -68,6 +68,26 @@ double table_raw(double d) {
   return raw[i] + (raw[i + 1] - raw[i]) * (d - dist[i]) / (dist[i + 1] - dist[i]);
 }
 
+// ---- The Gaussian draw of sim::Rng -----------------------------------------------------------
+
+TEST(RngNormal, IsStandardAndDeterministic) {
+  Rng a(5), b(5);
+  constexpr int kN = 20000;
+  double sum = 0.0, sum2 = 0.0;
+  int beyond_two = 0;
+  for (int i = 0; i < kN; ++i) {
+    const double z = a.normal();
+    ASSERT_EQ(z, b.normal());
+    sum += z;
+    sum2 += z * z;
+    beyond_two += std::fabs(z) > 2.0;
+  }
+  const double mean = sum / kN;
+  EXPECT_NEAR(mean, 0.0, 0.03); // 4 standard errors of 1/sqrt(20000)
+  EXPECT_NEAR(std::sqrt(sum2 / kN - mean * mean), 1.0, 0.03);
+  EXPECT_NEAR(beyond_two / double(kN), 0.0455, 0.006); // P(|z| > 2) of N(0, 1)
+}
+
 // ---- Parameters -------------------------------------------------------------------------------
 
 TEST(WorldParams, DefaultsAreTheConfigsAndAllEightSensors) {
@@ -247,6 +267,16 @@ TEST(WorldDrive, HittingTheWallAtAnAngleSlidesAlongIt) {
     EXPECT_GT(length(after - before), 0.5f);
     EXPECT_LT(length(after - before), 2.56f);
   }
+}
+
+TEST(WorldDrive, ABodyAgainstTheWallStillTurns) {
+  WorldPhysics w(quiet_params(), 1, 1);
+  w.set_pose(0, at(kWall, 0));
+  for (int t = 0; t < 10; ++t) {
+    w.step({{800, 400}}); // forward into the wall, turning right
+    expect_valid(w, "turning at the wall");
+  }
+  EXPECT_LT(w.pose(0).heading.y, -0.2f); // 10 x (400 - 800) x 0.128 / 53 x 0.04 = -0.39 rad
 }
 
 TEST(WorldDrive, HeadOnRobotsStopTouching) {

@@ -1,0 +1,122 @@
+#include "actors/swarm.hpp"
+
+#include <google/protobuf/text_format.h>
+
+#include <chrono>
+
+#include "actors/ga_actor.hpp"
+#include "actors/ir_transceiver.hpp"
+#include "actors/recorder.hpp"
+#include "actors/sim_pool.hpp"
+#include "actors/spi_driver.hpp"
+#include "actors/world_actor.hpp"
+#include "hal/virtual_port.hpp"
+#include "sim/config_error.hpp"
+#include "sim/model.hpp"
+
+namespace adea::actors {
+
+namespace {
+
+runtime::Duration from_seconds(double s) {
+  return std::chrono::duration_cast<runtime::Duration>(std::chrono::duration<double>(s));
+}
+
+void record_meta(ResultsDb& db, const SwarmOptions& o) {
+  std::string config_text;
+  google::protobuf::TextFormat::PrintToString(o.config, &config_text);
+  // Only what determines the results: no thread count, no wall time, so that the same
+  // (config, seed) gives the same database at any --threads.
+  db.set_meta("config", config_text);
+  db.set_meta("seed", std::to_string(o.seed));
+  db.set_meta("robots", std::to_string(o.robots));
+  db.set_meta("generations", std::to_string(o.generations));
+  db.set_meta("clock", o.clock == runtime::ClockKind::virtual_time ? "virtual" : "real");
+  db.commit();
+}
+
+} // namespace
+
+SwarmSummary run_swarm(const SwarmOptions& o) {
+  if (o.robots < 1) {
+    throw sim::ConfigError("--robots", "must be at least 1");
+  }
+  const auto model = std::make_shared<const sim::Model>(sim::make_model(o.config.sim()));
+  const sim::GaParams ga = sim::make_ga_params(o.config.ga());
+  const sim::WorldParams world = sim::make_world_params(o.config.world(), model->sensor_table);
+
+  std::shared_ptr<ResultsDb> db;
+  if (!o.out_dir.empty()) {
+    db = std::make_shared<ResultsDb>(ResultsDb::open(o.out_dir));
+    record_meta(*db, o);
+  }
+
+  runtime::RuntimeOptions ro;
+  ro.clock = o.clock;
+  ro.threads = o.threads;
+  runtime::Runtime rt(ro);
+  const bool virtual_clock = o.clock == runtime::ClockKind::virtual_time;
+
+  SwarmSummary summary;
+  const auto recorder = rt.spawn("recorder", [&] {
+    return std::make_unique<Recorder>(
+        RecorderConfig{db, o.run, o.robots, [&](const proto::GenerationReport& r) {
+                         ++summary.generations;
+                         summary.evaluations += static_cast<std::uint64_t>(r.outcomes_size());
+                         summary.simulated_steps += r.simulated_steps();
+                         if (o.on_generation) {
+                           o.on_generation(r);
+                         }
+                       }});
+  });
+
+  std::vector<std::shared_ptr<hal::VirtualPort>> ports;
+  for (std::uint32_t i = 0; i < o.robots; ++i) {
+    ports.push_back(std::make_shared<hal::VirtualPort>());
+  }
+  WorldActor* world_actor = nullptr;
+  rt.spawn("world", [&] {
+    auto w = std::make_unique<WorldActor>(WorldActorConfig{world, o.robots, o.seed, ports});
+    world_actor = w.get();
+    return w;
+  });
+
+  std::vector<runtime::ActorRef> gas;
+  for (std::uint32_t i = 0; i < o.robots; ++i) {
+    const std::string id = "robot" + std::to_string(i) + ".";
+    const auto pool = rt.spawn(id + "sim_pool", [&] {
+      // Under the real clock the GA runs as fast as the host allows (design.md).
+      return std::make_unique<SimPool>(
+          SimPoolConfig{model, ga.sim_rate_steps_per_s, virtual_clock});
+    });
+    const auto spi = rt.spawn(id + "spi_driver", [&, i] {
+      return std::make_unique<SpiDriver>(SpiDriverConfig{
+          std::make_shared<hal::VirtualSpiBus>(ports[i]), model->activation_full_scale_raw,
+          model->motor_bias, world.max_wheel_speed_steps_s, from_seconds(world.tick_s)});
+    });
+    const auto ir = rt.spawn(id + "ir_transceiver", [&, i] {
+      auto link = std::make_shared<hal::VirtualIrLink>(
+          ports[i], [&rt] { return std::chrono::duration<double>(rt.now()).count(); });
+      return std::make_unique<IrTransceiver>(IrTransceiverConfig{
+          i, link, from_seconds(world.ir_gene_period_s), from_seconds(world.tick_s), recorder});
+    });
+    gas.push_back(rt.spawn(id + "ga", [&, i, pool, spi, ir] {
+      return std::make_unique<GaActor>(
+          GaActorConfig{i, o.seed, ga, o.generations, pool, recorder, spi, ir});
+    }));
+  }
+  for (const auto& g : gas) {
+    rt.send(g, proto::StartEvolution{});
+  }
+  rt.run_until_quiescent();
+  summary.virtual_time_s = std::chrono::duration<double>(rt.now()).count();
+  if (world_actor != nullptr) { // the run has stopped: nothing else touches the world now
+    summary.genes_delivered = world_actor->medium().delivered();
+    summary.genes_lost = world_actor->medium().lost();
+    summary.genes_unheard = world_actor->medium().deaf();
+  }
+  rt.shutdown();
+  return summary;
+}
+
+} // namespace adea::actors

@@ -1,0 +1,107 @@
+// `adea swarm`: N virtual robots evolving together in one process (the paper's method).
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdio>
+#include <map>
+
+#include "actors/swarm.hpp"
+#include "apps/adea/commands.hpp"
+#include "apps/cli/config_loader.hpp"
+
+namespace adea::app {
+
+namespace {
+
+runtime::ClockKind parse_clock(const std::string& s) {
+  if (s == "virtual") {
+    return runtime::ClockKind::virtual_time;
+  }
+  if (s == "real") {
+    return runtime::ClockKind::real_time;
+  }
+  throw cli::UsageError("--clock: expected 'virtual' or 'real', got '" + s + "'");
+}
+
+int run(const cli::ParsedOptions& options) {
+  actors::SwarmOptions o;
+  o.config = cli::load_config(options.get("config"), options.all("set"));
+  o.robots = static_cast<std::uint32_t>(*options.get_int("robots", 1, 100000));
+  o.generations = static_cast<std::uint32_t>(*options.get_int("generations", 1, 1000000));
+  o.seed = *options.get_u64("seed");
+  o.threads = static_cast<unsigned>(*options.get_int("threads", 0, 1024));
+  o.clock = parse_clock(*options.get("clock"));
+  const auto out = options.get("out");
+  if (!out) {
+    throw cli::UsageError("--out DIR is required (results go to DIR/results.sqlite)");
+  }
+  o.out_dir = *out;
+
+  // Progress on a terminal only: a script reading stderr gets no carriage returns.
+  const bool progress = isatty(STDERR_FILENO) != 0 && !options.has("quiet");
+  const auto wall_start = std::chrono::steady_clock::now();
+  std::map<std::uint32_t, std::uint32_t> done; // robot -> generations reported
+  const std::uint64_t total = static_cast<std::uint64_t>(o.robots) * o.generations;
+  std::uint64_t reported = 0;
+  o.on_generation = [&](const proto::GenerationReport& r) {
+    done[r.robot()] = r.generation() + 1;
+    ++reported;
+    if (progress) {
+      const double wall =
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+      std::fprintf(stderr, "\r[swarm] generations %llu/%llu  virtual %.0f s  wall %.1f s   ",
+                   static_cast<unsigned long long>(reported),
+                   static_cast<unsigned long long>(total), r.t_end_s(), wall);
+    }
+  };
+  const auto summary = actors::run_swarm(o);
+  const double wall =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+  if (progress) {
+    std::fprintf(stderr, "\n");
+  }
+  std::printf("robots            %u\n", o.robots);
+  std::printf("generations       %llu (all robots)\n",
+              static_cast<unsigned long long>(summary.generations));
+  std::printf("evaluations       %llu\n", static_cast<unsigned long long>(summary.evaluations));
+  std::printf("virtual time      %.1f s\n", summary.virtual_time_s);
+  std::printf("wall time         %.2f s\n", wall);
+  std::printf("evaluations/hour  %.0f (wall clock)\n",
+              wall > 0 ? static_cast<double>(summary.evaluations) * 3600.0 / wall : 0.0);
+  std::printf("genes on IR       %llu delivered, %llu lost, %llu unheard (receiver sending)\n",
+              static_cast<unsigned long long>(summary.genes_delivered),
+              static_cast<unsigned long long>(summary.genes_lost),
+              static_cast<unsigned long long>(summary.genes_unheard));
+  std::printf("results           %s/results.sqlite\n", o.out_dir.c_str());
+  return 0;
+}
+
+} // namespace
+
+const Command& swarm_command() {
+  static const Command command{
+      {"swarm",
+       "Run N virtual e-pucks evolving together in one process: each robot an actor group (GA, "
+       "simulation pool, SPI driver, IR transceiver) in a shared virtual world, sharing its best "
+       "genome by infra-red. Writes DIR/results.sqlite (tables generations, evaluations, "
+       "receptions, injections, meta; see the README). Under the virtual clock the same seed "
+       "gives the same database at any --threads.",
+       {
+           {"robots", "N", "robots in the arena", "4"},
+           {"generations", "G", "generations every robot runs", "30"},
+           {"seed", "S", "run seed: every random stream derives from it", "1"},
+           {"out", "DIR", "where results.sqlite is written (required)", ""},
+           {"threads", "T", "worker threads (0: all hardware threads)", "0"},
+           {"clock", "virtual|real",
+            "virtual: discrete-event time, each robot's generation costs steps/sim_rate; real: "
+            "wall time, the GAs as fast as the host allows",
+            "virtual"},
+           {"config", "FILE", "text-format adea.proto.Config (see proto/adea/config.proto)", ""},
+           {"set", "PATH=VALUE", "override one config field, e.g. world.ir_range_mm=200", "", true},
+           {"quiet", "", "no progress line", ""},
+       }},
+      &run};
+  return command;
+}
+
+} // namespace adea::app
