@@ -26,7 +26,12 @@ if(ADEA_NATIVE AND NOT ADEA_SANITIZE)
 endif()
 
 if(ADEA_SANITIZE STREQUAL "address")
-  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  # Boost.Context 1.74 (Debian's) does not tell ASan when a fiber switches stacks, so an
+  # exception unwinding on a fiber's stack is reported as a stack-use-after-scope that is not
+  # there (the supervision tests throw in handlers on purpose). Use-after-scope checking is off;
+  # every other ASan and UBSan check stays on.
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all
+                      -fno-sanitize-address-use-after-scope)
   add_link_options(-fsanitize=address,undefined)
 elseif(ADEA_SANITIZE STREQUAL "thread")
   add_compile_options(-fsanitize=thread -fno-omit-frame-pointer)

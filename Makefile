@@ -11,7 +11,7 @@ build: deps
 	cmake --preset default
 	cmake --build --preset default
 
-# Until the paper's experiment exists, `make run` runs the most complete thing that works.
+# The paper's experiment (experiments/paper.textproto) into out/paper, then its figures.
 run: build
 	./scripts/run-default.sh
 
@@ -27,7 +27,7 @@ asan: deps
 # TSan build of the runtime tests (ctest label "runtime"), in build-tsan/.
 tsan: deps
 	cmake --preset tsan
-	cmake --build --preset tsan
+	cmake --build --preset tsan --target test_runtime
 	ctest --preset tsan
 
 bench: build

@@ -30,12 +30,10 @@ void GaActor::start_generation(runtime::Context& ctx) {
   generation_start_ = ctx.now();
   proto::EvaluateGeneration request;
   request.set_generation(generation_);
-  const auto n = static_cast<std::uint64_t>(population_.size());
-  for (std::uint64_t i = 0; i < n; ++i) {
+  const auto n = static_cast<std::uint32_t>(population_.size());
+  for (std::uint32_t i = 0; i < n; ++i) {
     *request.add_genomes() = to_msg(population_[i]);
-    // Every evaluation has its own stream: fresh start poses for every genome, elites included.
-    request.add_seeds(sim::derive_seed(config_.seed, config_.robot,
-                                       sim::StreamPurpose::ga_evaluation, generation_ * n + i));
+    request.add_seeds(sim::evaluation_seed(config_.seed, config_.robot, generation_, n, i));
   }
   ctx.send(config_.sim_pool, std::move(request));
 }

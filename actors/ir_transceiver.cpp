@@ -42,8 +42,19 @@ IrTransceiver::IrTransceiver(IrTransceiverConfig config) : config_(std::move(con
       // Broadcasting starts with the first instantiation, so each robot's transmit phase is set by
       // when its first generation ended: robots do not transmit in lockstep.
       transmit_next();
-      ctx.every(config_.gene_period, [this](runtime::Context&) { transmit_next(); });
+      broadcast_ = ctx.every(config_.gene_period, [this](runtime::Context&) { transmit_next(); });
+      return;
     }
+    // Every later instantiation re-phases the broadcast: the next gene goes one gene_period from
+    // now (so never while the last one may still be on air), then one every gene_period. With a
+    // phase fixed for the whole run, two robots whose phases differ by less than a gene's air
+    // time would be deaf to each other's genes forever (a robot that is sending does not hear):
+    // every pair would exchange genes in one direction only.
+    ctx.cancel(broadcast_);
+    broadcast_ = ctx.after(config_.gene_period, [this](runtime::Context& c) {
+      transmit_next();
+      broadcast_ = c.every(config_.gene_period, [this](runtime::Context&) { transmit_next(); });
+    });
   });
   on<proto::CollectRequest>([this](proto::CollectRequest&&, runtime::Context& ctx) {
     receive(ctx); // what has arrived up to this instant counts

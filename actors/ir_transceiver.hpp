@@ -1,6 +1,7 @@
 #pragma once
 // The robot's infra-red transceiver (the paper, II-D). Once the robot has instantiated a genome it
-// broadcasts it continuously, gene by gene (index, value), one gene every gene_period; before
+// broadcasts it continuously, gene by gene (index, value), one gene every gene_period (re-phased at
+// each later instantiation: the next gene one gene_period after it); before
 // that it neither sends nor collects ("when this has occurred once, the robot is henceforth able
 // to collect"). It keeps one collected genome: each gene heard overwrites the value at its index.
 // When the GA asks (CollectRequest) it answers with that genome, the genes never heard filled
@@ -51,6 +52,7 @@ private:
   IrTransceiverConfig config_;
   std::optional<sim::Genome> instantiated_;
   std::uint32_t cursor_ = 0;
+  runtime::TimerId broadcast_ = 0;
   CollectedGenome collected_;
   std::vector<proto::GenePacket> received_;
 };

@@ -61,6 +61,16 @@ CREATE TABLE IF NOT EXISTS injections (
   genes_heard      INTEGER NOT NULL
 );
 CREATE INDEX IF NOT EXISTS injections_by_robot ON injections (run, robot, generation);
+CREATE TABLE IF NOT EXISTS runs (
+  run        INTEGER PRIMARY KEY NOT NULL,
+  point      INTEGER NOT NULL,
+  replicate  INTEGER NOT NULL,
+  group_size INTEGER NOT NULL,
+  seed       INTEGER NOT NULL,
+  param      TEXT    NOT NULL DEFAULT '',
+  value      TEXT    NOT NULL DEFAULT '',
+  status     TEXT    NOT NULL CHECK (status IN ('pending', 'running', 'done'))
+);
 )sql";
 
 // Tables keyed by run, in the order delete_run empties them.

@@ -25,13 +25,18 @@
 //   injections(run, t, robot, generation, genome, replaced_utility, replaced_member, genes_heard)
 //                                                            index (run, robot, generation)
 //   meta(key PRIMARY KEY, value)                             config, seed, robots, version, ...
+//   runs(run PRIMARY KEY, point, replicate, group_size, seed, param, value, status)
+//        `adea experiment`'s plan: one row per swarm run; status pending | running | done; param
+//        and value the swept config field and its value ('' without a sweep). Empty otherwise.
 //
 // PRAGMA user_version holds the schema version (kSchemaVersion); opening a file written by a
 // newer schema throws.
 #include <cstdint>
 #include <map>
 #include <memory>
+#include <optional>
 #include <string>
+#include <vector>
 
 #include "adea/evolution.pb.h"
 #include "adea/records.pb.h"
@@ -75,8 +80,26 @@ public:
 
   // For resume: robot -> last generation recorded for that run (pending rows included).
   std::map<std::uint32_t, std::uint32_t> last_generations(std::uint32_t run) const;
-  // Deletes every row of that run from every run-keyed table, in the pending transaction.
+  // Deletes every row of that run from the swarm tables (not runs), in the pending transaction.
   void delete_run(std::uint32_t run);
+
+  // --- The experiment's runs table (results_db_runs.cpp) ---
+  struct RunRow {
+    std::uint32_t run = 0, point = 0, replicate = 0, group_size = 0;
+    std::uint64_t seed = 0; // at most INT64_MAX
+    std::string param, value;
+    std::string status = "pending";
+  };
+  // Inserts the row; a row already there for that run is left as it is (resume).
+  void add_run(const RunRow& row);
+  void set_run_status(std::uint32_t run, const std::string& status);
+  std::vector<RunRow> runs() const; // by run
+  std::optional<std::string> meta(const std::string& key) const;
+  std::uint64_t count_rows(const std::string& table) const;
+  // Copies every row of `run` in the swarm tables of the results database at `source_path` into
+  // this one and marks the run done, in one transaction of its own (commits what is pending
+  // first): a run is then either wholly in this database with status done, or not at all.
+  void import_run(const std::string& source_path, std::uint32_t run);
 
   const std::string& path() const { return path_; }
 

@@ -1,9 +1,12 @@
 #include "actors/sim_pool.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <vector>
 
 #include "actors/genome_codec.hpp"
 #include "runtime/runtime.hpp"
+#include "sim/batch_evaluation.hpp"
 #include "sim/evaluation.hpp"
 
 namespace adea::actors {
@@ -12,8 +15,9 @@ SimPool::SimPool(SimPoolConfig config) : config_(std::move(config)) {
   on<proto::EvaluateGeneration>([this](proto::EvaluateGeneration&& m, runtime::Context& ctx) {
     evaluate(std::move(m), ctx);
   });
-  on<proto::EvaluationOutcome>(
-      [this](proto::EvaluationOutcome&& m, runtime::Context& ctx) { collect(std::move(m), ctx); });
+  on<proto::GenerationEvaluated>([this](proto::GenerationEvaluated&& m, runtime::Context& ctx) {
+    collect(std::move(m), ctx);
+  });
 }
 
 void SimPool::evaluate(proto::EvaluateGeneration&& request, runtime::Context& ctx) {
@@ -30,20 +34,39 @@ void SimPool::evaluate(proto::EvaluateGeneration&& request, runtime::Context& ct
   for (int i = 0; i < request.genomes_size(); ++i) {
     answer_.add_outcomes();
   }
-  outstanding_ = static_cast<std::size_t>(request.genomes_size());
-  for (int i = 0; i < request.genomes_size(); ++i) {
+  const int total = request.genomes_size();
+  // Chunks of a fixed size in request order: what goes into a job depends only on the request.
+  const int chunk = std::clamp(config_.batch_lanes, 1, sim::kBatchLanes);
+  outstanding_ = static_cast<std::size_t>((total + chunk - 1) / chunk);
+  for (int first = 0; first < total; first += chunk) {
+    const int count = std::min(chunk, total - first);
+    std::vector<sim::Genome> genomes;
+    std::vector<std::uint64_t> seeds;
+    for (int i = first; i < first + count; ++i) {
+      genomes.push_back(from_msg(request.genomes(i)));
+      seeds.push_back(request.seeds(i));
+    }
     // Each job captures what it reads by value (the model is shared and immutable).
-    ctx.submit([model = config_.model, genome = from_msg(request.genomes(i)),
-                seed = request.seeds(i), index = static_cast<std::uint32_t>(i)] {
-      const auto r = sim::evaluate_genome(*model, genome, seed);
-      proto::EvaluationOutcome outcome;
-      outcome.set_index(index);
-      outcome.set_utility(r.utility);
-      outcome.set_steps_run(r.steps_run);
-      outcome.set_aborted(r.aborted);
+    ctx.submit([model = config_.model, genomes = std::move(genomes), seeds = std::move(seeds),
+                first = static_cast<std::uint32_t>(first), count] {
+      std::vector<sim::EvaluationResult> results(static_cast<std::size_t>(count));
+      if (count == 1) {
+        results[0] = sim::evaluate_genome(*model, genomes[0], seeds[0]);
+      } else {
+        sim::evaluate_batch(*model, genomes.data(), seeds.data(), count, results.data());
+      }
+      proto::GenerationEvaluated part;
+      for (int l = 0; l < count; ++l) {
+        const auto& r = results[static_cast<std::size_t>(l)];
+        auto* outcome = part.add_outcomes();
+        outcome->set_index(first + static_cast<std::uint32_t>(l));
+        outcome->set_utility(r.utility);
+        outcome->set_steps_run(r.steps_run);
+        outcome->set_aborted(r.aborted);
+      }
       // The cost is charged once for the whole generation, in collect(): the robot's CPU runs
       // the evaluations one after another, the host runs them side by side.
-      return runtime::JobOutput{runtime::box(std::move(outcome)), runtime::Duration::zero()};
+      return runtime::JobOutput{runtime::box(std::move(part)), runtime::Duration::zero()};
     });
   }
   if (outstanding_ == 0) {
@@ -51,10 +74,12 @@ void SimPool::evaluate(proto::EvaluateGeneration&& request, runtime::Context& ct
   }
 }
 
-void SimPool::collect(proto::EvaluationOutcome&& outcome, runtime::Context& ctx) {
-  const auto index = outcome.index();
-  answer_.set_simulated_steps(answer_.simulated_steps() + outcome.steps_run());
-  *answer_.mutable_outcomes(static_cast<int>(index)) = std::move(outcome);
+void SimPool::collect(proto::GenerationEvaluated&& chunk, runtime::Context& ctx) {
+  for (auto& outcome : *chunk.mutable_outcomes()) {
+    const auto index = outcome.index();
+    answer_.set_simulated_steps(answer_.simulated_steps() + outcome.steps_run());
+    *answer_.mutable_outcomes(static_cast<int>(index)) = std::move(outcome);
+  }
   if (--outstanding_ != 0) {
     return;
   }

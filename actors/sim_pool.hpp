@@ -1,7 +1,8 @@
 #pragma once
-// The robot's simulation worker pool: evaluates a generation's genomes, one job per genome, on
-// the runtime's worker threads, and answers at the virtual instant the robot's own CPU would have
-// finished them one after the other (simulated steps / sim_rate).
+// The robot's simulation worker pool: evaluates a generation's genomes on the runtime's worker
+// threads, one job per fixed chunk of genomes (the batched evaluator, sim/batch_evaluation.hpp),
+// and answers at the virtual instant the robot's own CPU would have finished them one after the
+// other (simulated steps / sim_rate).
 #include <memory>
 #include <vector>
 
@@ -17,6 +18,11 @@ struct SimPoolConfig {
   // Answer only once the generation's virtual cost has elapsed on the runtime's clock. Always so
   // under the virtual clock; under the real clock only to pace a desktop like the robot's board.
   bool pace_by_cost = true;
+  // Genomes per job, evaluated together by sim::evaluate_batch (results identical to the scalar
+  // evaluator). Chunks depend only on the request, so results do not depend on thread count or
+  // timing. 8: a generation of 10 still spreads over 2 threads. 0 or 1: sim::evaluate_genome,
+  // one job per genome.
+  int batch_lanes = 8;
 };
 
 class SimPool : public runtime::Actor {
@@ -25,7 +31,8 @@ public:
 
 private:
   void evaluate(proto::EvaluateGeneration&& request, runtime::Context& ctx);
-  void collect(proto::EvaluationOutcome&& outcome, runtime::Context& ctx);
+  // One job's outcomes (a chunk of the generation, carried in a GenerationEvaluated).
+  void collect(proto::GenerationEvaluated&& chunk, runtime::Context& ctx);
 
   SimPoolConfig config_;
   runtime::ActorRef requester_;

@@ -4,11 +4,8 @@
 
 #include <chrono>
 
-#include "actors/ga_actor.hpp"
-#include "actors/ir_transceiver.hpp"
 #include "actors/recorder.hpp"
-#include "actors/sim_pool.hpp"
-#include "actors/spi_driver.hpp"
+#include "actors/robot_group.hpp"
 #include "actors/world_actor.hpp"
 #include "hal/virtual_port.hpp"
 #include "sim/config_error.hpp"
@@ -17,10 +14,6 @@
 namespace adea::actors {
 
 namespace {
-
-runtime::Duration from_seconds(double s) {
-  return std::chrono::duration_cast<runtime::Duration>(std::chrono::duration<double>(s));
-}
 
 void record_meta(ResultsDb& db, const SwarmOptions& o) {
   std::string config_text;
@@ -83,27 +76,21 @@ SwarmSummary run_swarm(const SwarmOptions& o) {
 
   std::vector<runtime::ActorRef> gas;
   for (std::uint32_t i = 0; i < o.robots; ++i) {
-    const std::string id = "robot" + std::to_string(i) + ".";
-    const auto pool = rt.spawn(id + "sim_pool", [&] {
-      // Under the real clock the GA runs as fast as the host allows (design.md).
-      return std::make_unique<SimPool>(
-          SimPoolConfig{model, ga.sim_rate_steps_per_s, virtual_clock});
-    });
-    const auto spi = rt.spawn(id + "spi_driver", [&, i] {
-      return std::make_unique<SpiDriver>(SpiDriverConfig{
-          std::make_shared<hal::VirtualSpiBus>(ports[i]), model->activation_full_scale_raw,
-          model->motor_bias, world.max_wheel_speed_steps_s, from_seconds(world.tick_s)});
-    });
-    const auto ir = rt.spawn(id + "ir_transceiver", [&, i] {
-      auto link = std::make_shared<hal::VirtualIrLink>(
-          ports[i], [&rt] { return std::chrono::duration<double>(rt.now()).count(); });
-      return std::make_unique<IrTransceiver>(IrTransceiverConfig{
-          i, link, from_seconds(world.ir_gene_period_s), from_seconds(world.tick_s), recorder});
-    });
-    gas.push_back(rt.spawn(id + "ga", [&, i, pool, spi, ir] {
-      return std::make_unique<GaActor>(
-          GaActorConfig{i, o.seed, ga, o.generations, pool, recorder, spi, ir});
-    }));
+    RobotGroupConfig rc;
+    rc.robot = i;
+    rc.seed = o.seed;
+    rc.model = model;
+    rc.ga = ga;
+    rc.generations = o.generations;
+    rc.pace_by_cost = virtual_clock; // under the real clock the GA runs as fast as the host allows
+    rc.bus = std::make_shared<hal::VirtualSpiBus>(ports[i]);
+    rc.link = std::make_shared<hal::VirtualIrLink>(
+        ports[i], [&rt] { return std::chrono::duration<double>(rt.now()).count(); });
+    rc.max_wheel_speed_steps_s = world.max_wheel_speed_steps_s;
+    rc.tick = from_seconds(world.tick_s);
+    rc.gene_period = from_seconds(world.ir_gene_period_s);
+    rc.recorder = recorder;
+    gas.push_back(spawn_robot_group(rt, rc).ga);
   }
   for (const auto& g : gas) {
     rt.send(g, proto::StartEvolution{});

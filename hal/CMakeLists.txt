@@ -1,4 +1,9 @@
 # hal/: the hardware seams (SpiBus, IrLink) and their backends. Nothing above knows which one.
 adea_add_library(adea_hal
-  virtual_port.cpp)
-target_link_libraries(adea_hal PUBLIC adea_proto)
+  spi_device_linux.cpp
+  spi_frame.cpp
+  spidev_backend.cpp
+  tcp_backend.cpp
+  virtual_port.cpp
+  wire_codec.cpp)
+target_link_libraries(adea_hal PUBLIC adea_proto Boost::headers Threads::Threads)

@@ -65,6 +65,7 @@ void FiberThreads::serve(Lane& lane) {
   for (auto& f : fibers) {
     f.join();
   }
+  lane.released.wait(false); // the thread's scheduler dies with it: see Lane::released
 }
 
 void FiberThreads::join_all() {
@@ -78,6 +79,8 @@ void FiberThreads::join_all() {
       lane->closing = true;
       lane->ready.notify_all();
     }
+    lane->released.store(true);
+    lane->released.notify_one();
   }
   for (auto& lane : lanes_) {
     lane->thread.join();

@@ -47,6 +47,10 @@ private:
     FiberCondition ready;
     std::deque<std::function<void()>> queue;
     bool closing = false;
+    // Set by join_all() once it no longer touches `mutex`: waking a fiber through a fiber mutex
+    // reaches into the waiter's scheduler, so the lane's thread (and its scheduler) must outlive
+    // the waker's unlock() (a TSan report of pthread_cond_destroy against the unlock's broadcast).
+    std::atomic<bool> released{false};
     std::thread thread;
   };
   static void serve(Lane& lane);

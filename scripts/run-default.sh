@@ -1,15 +1,15 @@
 #!/usr/bin/env bash
-# What `make run` runs: the most complete experiment that works today. For now one robot's
-# evolution (adea evolve), then its best genome re-evaluated on fresh start poses.
+# What `make run` runs: the paper's experiment (section III: groups of 2, 4, 6 and 8 robots,
+# 10 runs each, 30 generations) into out/paper, then its figures. Run again, it resumes: done
+# runs are kept, so a second `make run` only redraws. Delete out/paper to start afresh.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bin=build/bin/adea
-echo "== adea evolve --generations 30 --seed 1"
-out=$("$bin" evolve --generations 30 --seed 1 | tee /dev/stderr)
-genome=$(printf '%s\n' "$out" | sed -n 's/^--genome //p')
+out=out/paper
+"$bin" experiment experiments/paper.textproto --out "$out"
 echo
-echo "== the best genome on 5 fresh seeds (adea evaluate --genome ... --seed S)"
-for seed in 1001 1002 1003 1004 1005; do
-  "$bin" evaluate --genome "$genome" --seed "$seed" --json |
-    python3 -c 'import json,sys; r=json.load(sys.stdin); print("seed %s: utility %.4f, steps %d, aborted %s" % (r["seed"], r["utility"], r["steps_run"], r["aborted"]))'
-done
+echo "== adea plot $out"
+"$bin" plot "$out"
+echo
+echo "figures in $out/figures/ (fig2_fitness.png, fig3_generation_time.png);"
+echo "results in $out/results.sqlite (schema: README, \"Results\"; CSV: $bin export $out)"

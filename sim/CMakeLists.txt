@@ -1,5 +1,6 @@
 # sim/: pure computation. No actors, no I/O, no clocks: a function of its inputs and its seed.
 adea_add_library(adea_sim
+  batch_evaluation.cpp
   controller.cpp
   evaluation.cpp
   kinematics.cpp
@@ -9,3 +10,8 @@ adea_add_library(adea_sim
   sensor_table.cpp
   world_physics.cpp)
 target_link_libraries(adea_sim PUBLIC adea_proto)
+# The batched evaluator's lane loops must vectorise: std::sqrt only does so without errno (which
+# nothing reads; the square roots are the same), GCC 12's cost model leaves its mask loops scalar,
+# and 512-bit vectors hold a 16-lane batch in one register. None of these changes a result.
+set_source_files_properties(batch_evaluation.cpp PROPERTIES COMPILE_OPTIONS
+                            "-fno-math-errno;-fvect-cost-model=unlimited;-mprefer-vector-width=512")

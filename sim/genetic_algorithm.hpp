@@ -36,6 +36,15 @@ GaParams make_ga_params(const proto::GaConfig& config);
 
 using Population = std::vector<Genome>;
 
+// The seed of member `member`'s evaluation in generation `generation` of robot `robot`: fresh start
+// poses for every evaluation, elites included.
+inline std::uint64_t evaluation_seed(std::uint64_t run_seed, std::uint32_t robot,
+                                     std::uint32_t generation, std::uint32_t population_size,
+                                     std::uint32_t member) {
+  return derive_seed(run_seed, robot, StreamPurpose::ga_evaluation,
+                     static_cast<std::uint64_t>(generation) * population_size + member);
+}
+
 // Genes uniform in [-1, 1].
 Population initial_population(const GaParams& params, Rng& rng);
 

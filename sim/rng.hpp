@@ -1,6 +1,7 @@
 #pragma once
 // Seeded random streams. Every stream is derived from (run seed, robot, purpose, counter) so that
 // results never depend on threads, time, addresses or iteration order (../shared/design.md).
+#include <array>
 #include <cmath>
 #include <cstdint>
 #include <numbers>
@@ -90,6 +91,10 @@ public:
   constexpr std::uint64_t below(std::uint64_t n) {
     return static_cast<std::uint64_t>((static_cast<uint128>(next_u64()) * n) >> 64);
   }
+
+  // The generator's four state words, so that the batched evaluator can carry a stream on in
+  // SIMD lanes (sim/batch_evaluation.cpp) exactly where next_u64() would.
+  constexpr std::array<std::uint64_t, 4> state() const { return {s_[0], s_[1], s_[2], s_[3]}; }
 
 private:
   std::uint64_t s_[4]{};

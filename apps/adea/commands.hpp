@@ -15,5 +15,10 @@ struct Command {
 const Command& evaluate_command();
 const Command& evolve_command();
 const Command& swarm_command();
+const Command& experiment_command();
+const Command& export_command();
+const Command& plot_command();
+const Command& bench_command();
+const Command& world_command();
 
 } // namespace adea::app

@@ -73,15 +73,11 @@ void merge_text_format(const std::string& text, const std::string& source,
   }
 }
 
-proto::Config load_config(const std::optional<std::string>& path,
-                          const std::vector<std::string>& overrides) {
-  proto::Config config;
-  if (path) {
-    merge_text_format(read_file(*path, "--config"), *path, config);
-  }
-  for (const auto& assignment : overrides) {
-    merge_text_format(override_to_text(assignment), "--set " + assignment, config);
-  }
+void apply_override(const std::string& assignment, proto::Config& config) {
+  merge_text_format(override_to_text(assignment), "--set " + assignment, config);
+}
+
+void load_sensor_table_csv(proto::Config& config) {
   if (config.sim().has_sensor_table_csv()) {
     const std::string& csv = config.sim().sensor_table_csv();
     const auto points = sim::parse_sensor_table_csv(read_file(csv, "sim.sensor_table_csv"), csv);
@@ -94,6 +90,18 @@ proto::Config load_config(const std::optional<std::string>& path,
       point->set_noise(p.noise);
     }
   }
+}
+
+proto::Config load_config(const std::optional<std::string>& path,
+                          const std::vector<std::string>& overrides) {
+  proto::Config config;
+  if (path) {
+    merge_text_format(read_file(*path, "--config"), *path, config);
+  }
+  for (const auto& assignment : overrides) {
+    apply_override(assignment, config);
+  }
+  load_sensor_table_csv(config);
   return config;
 }
 

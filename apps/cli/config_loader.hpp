@@ -15,6 +15,13 @@ namespace adea::cli {
 proto::Config load_config(const std::optional<std::string>& path,
                           const std::vector<std::string>& overrides);
 
+// Applies one override "a.b.c=value" to `config`, as `--set` does. Throws sim::ConfigError
+// naming the assignment (an unknown field, a value of the wrong type).
+void apply_override(const std::string& assignment, proto::Config& config);
+
+// Replaces sim.sensor_table by the CSV that sim.sensor_table_csv names, if it names one.
+void load_sensor_table_csv(proto::Config& config);
+
 // Parses text-format `text` into `message`, merging; errors name `source`, line and column.
 void merge_text_format(const std::string& text, const std::string& source,
                        google::protobuf::Message& message);

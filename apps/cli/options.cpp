@@ -76,6 +76,10 @@ ParsedOptions parse_options(const CommandSpec& spec, const std::vector<std::stri
       continue;
     }
     if (arg.rfind("--", 0) != 0 || arg.size() == 2) {
+      if (arg.size() != 2 && out.positionals_.size() < spec.positionals.size()) {
+        out.positionals_.push_back(arg);
+        continue;
+      }
       throw UsageError("unexpected argument '" + arg + "'");
     }
     std::string name = arg.substr(2);
@@ -105,12 +109,26 @@ ParsedOptions parse_options(const CommandSpec& spec, const std::vector<std::stri
     }
     slot.push_back(*value);
   }
+  if (!out.help_ && out.positionals_.size() < spec.positionals.size()) {
+    throw UsageError(spec.positionals[out.positionals_.size()].name + " is required");
+  }
   return out;
 }
 
 std::string format_help(const CommandSpec& spec, const std::string& program) {
   std::ostringstream out;
-  out << "usage: " << program << " " << spec.name << " [options]\n\n" << spec.summary << "\n\n";
+  out << "usage: " << program << " " << spec.name;
+  for (const auto& p : spec.positionals) {
+    out << " " << p.name;
+  }
+  out << " [options]\n\n" << spec.summary << "\n\n";
+  if (!spec.positionals.empty()) {
+    out << "arguments:\n";
+    for (const auto& p : spec.positionals) {
+      out << "  " << p.name << "  " << p.help << "\n";
+    }
+    out << "\n";
+  }
   out << "options:\n";
   std::size_t width = 0;
   std::vector<std::string> heads;

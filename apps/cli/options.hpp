@@ -23,10 +23,17 @@ struct OptionSpec {
   bool repeatable = false;
 };
 
+// An argument without "--", e.g. the FILE of `adea experiment FILE`; all are required.
+struct PositionalSpec {
+  std::string name; // e.g. "FILE"
+  std::string help;
+};
+
 struct CommandSpec {
   std::string name;    // e.g. "evaluate"
   std::string summary; // one line
   std::vector<OptionSpec> options;
+  std::vector<PositionalSpec> positionals = {}; // in order
 };
 
 class ParsedOptions {
@@ -35,6 +42,8 @@ public:
   // The value given, else the spec's default, else nullopt.
   std::optional<std::string> get(const std::string& name) const;
   std::vector<std::string> all(const std::string& name) const;
+  // The i-th positional argument (parse_options has checked that each is given).
+  const std::string& positional(std::size_t i) const { return positionals_.at(i); }
   bool help_requested() const { return help_; }
 
   // Typed access; a value that does not parse is a UsageError naming the option.
@@ -45,6 +54,7 @@ private:
   friend ParsedOptions parse_options(const CommandSpec&, const std::vector<std::string>&);
   const CommandSpec* spec_ = nullptr;
   std::map<std::string, std::vector<std::string>> values_;
+  std::vector<std::string> positionals_;
   bool help_ = false;
 };
 

@@ -4,6 +4,7 @@
 
 #include <vector>
 
+#include "sim/batch_evaluation.hpp"
 #include "sim/evaluation.hpp"
 
 namespace {
@@ -60,5 +61,63 @@ void BM_RandomGenomes(benchmark::State& state) {
   state.SetItemsProcessed(robot_steps);
 }
 BENCHMARK(BM_RandomGenomes)->Unit(benchmark::kMicrosecond);
+
+// The batched evaluator on the same work: kBatchLanes full-length evaluations per batch. Items
+// are the robot-steps the lanes actually ran, so the ratio to BM_FullEvaluation is the speed-up.
+void BM_BatchFullEvaluation(benchmark::State& state) {
+  const auto model = adea::sim::default_model();
+  const auto seeds = full_length_seeds(model, 32);
+  constexpr int kLanes = adea::sim::kBatchLanes;
+  const std::vector<Genome> genomes(kLanes, kAvoider);
+  std::vector<std::uint64_t> batch_seeds(kLanes);
+  std::vector<adea::sim::EvaluationResult> results(kLanes);
+  std::size_t i = 0;
+  std::int64_t robot_steps = 0;
+  for (auto _ : state) {
+    for (auto& s : batch_seeds) {
+      s = seeds[i++ % seeds.size()];
+    }
+    adea::sim::evaluate_batch(model, genomes.data(), batch_seeds.data(), kLanes, results.data());
+    for (const auto& r : results) {
+      benchmark::DoNotOptimize(r.utility);
+      robot_steps += static_cast<std::int64_t>(r.steps_run) * model.clones;
+    }
+  }
+  state.SetItemsProcessed(robot_steps);
+}
+BENCHMARK(BM_BatchFullEvaluation)->Unit(benchmark::kMicrosecond);
+
+// BM_RandomGenomes' genomes and seeds in batches: lanes end at different steps, and a batch
+// runs until its longest lane ends, so masked-off lanes cost time that counts for nothing.
+void BM_BatchRandomGenomes(benchmark::State& state) {
+  const auto model = adea::sim::default_model();
+  adea::sim::Rng rng(42);
+  std::vector<Genome> genomes(64);
+  for (auto& g : genomes) {
+    for (auto& w : g) {
+      w = rng.uniform(-1.0f, 1.0f);
+    }
+  }
+  constexpr int kLanes = adea::sim::kBatchLanes;
+  std::vector<Genome> batch_genomes(kLanes);
+  std::vector<std::uint64_t> batch_seeds(kLanes);
+  std::vector<adea::sim::EvaluationResult> results(kLanes);
+  std::size_t i = 0;
+  std::int64_t robot_steps = 0;
+  for (auto _ : state) {
+    for (int l = 0; l < kLanes; ++l, ++i) {
+      batch_genomes[l] = genomes[i % genomes.size()];
+      batch_seeds[l] = i;
+    }
+    adea::sim::evaluate_batch(model, batch_genomes.data(), batch_seeds.data(), kLanes,
+                              results.data());
+    for (const auto& r : results) {
+      benchmark::DoNotOptimize(r.utility);
+      robot_steps += static_cast<std::int64_t>(r.steps_run) * model.clones;
+    }
+  }
+  state.SetItemsProcessed(robot_steps);
+}
+BENCHMARK(BM_BatchRandomGenomes)->Unit(benchmark::kMicrosecond);
 
 } // namespace

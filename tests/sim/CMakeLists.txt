@@ -1,4 +1,5 @@
 adea_add_test(test_sim LABEL sim LIBS adea_sim SOURCES
+  batch_evaluation_test.cpp
   controller_test.cpp
   evaluation_test.cpp
   fitness_test.cpp

@@ -1,0 +1,41 @@
+#include "actors/workloads.hpp"
+
+#include "actors/evolution.hpp"
+#include "actors/genome_codec.hpp"
+#include "sim/evaluation.hpp"
+#include "sim/genetic_algorithm.hpp"
+
+namespace adea::actors {
+
+std::vector<EvaluationTask> ga_mix_workload(const proto::Config& config, std::uint32_t runs,
+                                            std::uint32_t generations) {
+  std::vector<EvaluationTask> tasks;
+  for (std::uint32_t run = 1; run <= runs; ++run) {
+    EvolutionOptions o;
+    o.config = config;
+    o.seed = run;
+    o.generations = generations;
+    for (const auto& g : run_evolution(o).generations) {
+      const auto n = static_cast<std::uint32_t>(g.genomes_size());
+      for (std::uint32_t i = 0; i < n; ++i) {
+        tasks.push_back({from_msg(g.genomes(static_cast<int>(i))),
+                         sim::evaluation_seed(run, o.robot, g.generation(), n, i)});
+      }
+    }
+  }
+  return tasks;
+}
+
+std::vector<EvaluationTask> full_length_workload(const sim::Model& model, std::size_t count) {
+  // Turn away from the side that sees something: survives most start poses.
+  constexpr sim::Genome kAvoider{1, 1, 1, 1, 1, 1, 1, -1, -1, 1};
+  std::vector<EvaluationTask> tasks;
+  for (std::uint64_t seed = 1; tasks.size() < count && seed < 100 * count + 1000; ++seed) {
+    if (!sim::evaluate_genome(model, kAvoider, seed).aborted) {
+      tasks.push_back({kAvoider, seed});
+    }
+  }
+  return tasks;
+}
+
+} // namespace adea::actors

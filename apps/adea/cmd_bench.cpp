@@ -1,0 +1,213 @@
+// `adea bench`: evaluations per hour, measured honestly in one run. Each measurement is a fixed
+// amount of work repeated, and reported as the median; ratios come from the same run.
+#include <sys/resource.h>
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cstdio>
+#include <fstream>
+#include <functional>
+#include <thread>
+
+#include "actors/evolution.hpp"
+#include "actors/swarm.hpp"
+#include "actors/workloads.hpp"
+#include "adea/reports.pb.h"
+#include "apps/adea/commands.hpp"
+#include "apps/cli/config_loader.hpp"
+#include "apps/cli/json.hpp"
+#include "sim/evaluation.hpp"
+
+namespace adea::app {
+
+namespace {
+
+struct Work {
+  std::uint64_t evaluations = 0;
+  std::uint64_t simulated_steps = 0; // steps of the 4-clone simulation
+  double virtual_s = 0.0;
+};
+
+double seconds_since(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+// The bare embedded loop: no actors, `threads` plain threads taking tasks from a shared counter.
+Work bare_loop(const sim::Model& model, const std::vector<actors::EvaluationTask>& tasks,
+               unsigned threads) {
+  std::atomic<std::size_t> next{0};
+  std::atomic<std::uint64_t> steps{0};
+  std::vector<std::thread> pool;
+  for (unsigned t = 0; t < threads; ++t) {
+    pool.emplace_back([&] {
+      std::uint64_t mine = 0;
+      for (std::size_t i; (i = next.fetch_add(1)) < tasks.size();) {
+        mine += sim::evaluate_genome(model, tasks[i].genome, tasks[i].seed).steps_run;
+      }
+      steps += mine;
+    });
+  }
+  for (auto& t : pool) {
+    t.join();
+  }
+  return {tasks.size(), steps.load(), 0.0};
+}
+
+struct Measured {
+  double median_wall_s;
+  Work work;
+  unsigned repeats;
+};
+
+Measured measure(const std::function<Work()>& run, double budget_s) {
+  std::vector<double> walls;
+  Work work;
+  auto t0 = std::chrono::steady_clock::now();
+  work = run();
+  walls.push_back(seconds_since(t0));
+  // At least 3 repeats, more while the budget allows (at most 25).
+  const unsigned repeats =
+      static_cast<unsigned>(std::clamp(budget_s / std::max(walls[0], 1e-6), 3.0, 25.0));
+  while (walls.size() < repeats) {
+    t0 = std::chrono::steady_clock::now();
+    run();
+    walls.push_back(seconds_since(t0));
+  }
+  std::sort(walls.begin(), walls.end());
+  return {walls[walls.size() / 2], work, repeats};
+}
+
+int run(const cli::ParsedOptions& options) {
+  const double seconds = static_cast<double>(*options.get_int("seconds", 5, 36000));
+  const auto config = cli::load_config(options.get("config"), options.all("set"));
+  const sim::Model model = sim::make_model(config.sim());
+  const unsigned all = std::max(1u, std::thread::hardware_concurrency());
+  const std::uint32_t clones = model.clones;
+
+  std::fprintf(stderr, "preparing workloads...\n");
+  const auto full = actors::full_length_workload(model, 64);
+  constexpr std::uint32_t kEvolveRuns = 4, kGenerations = 30;
+  const auto mix = actors::ga_mix_workload(config, kEvolveRuns, kGenerations);
+
+  struct Case {
+    std::string name;
+    std::function<Work(unsigned)> run;
+  };
+  const std::vector<Case> cases{
+      {"bare_full", [&](unsigned t) { return bare_loop(model, full, t); }},
+      {"bare_mix", [&](unsigned t) { return bare_loop(model, mix, t); }},
+      {"evolve",
+       [&](unsigned t) {
+         Work w;
+         for (std::uint32_t run = 1; run <= kEvolveRuns; ++run) {
+           actors::EvolutionOptions o;
+           o.config = config;
+           o.seed = run;
+           o.generations = kGenerations;
+           o.threads = t;
+           for (const auto& g : actors::run_evolution(o).generations) {
+             w.evaluations += static_cast<std::uint64_t>(g.outcomes_size());
+             w.simulated_steps += g.simulated_steps();
+           }
+         }
+         return w;
+       }},
+      {"swarm8",
+       [&](unsigned t) {
+         actors::SwarmOptions o;
+         o.config = config;
+         o.robots = 8;
+         o.generations = kGenerations;
+         o.threads = t;
+         const auto s = actors::run_swarm(o);
+         return Work{s.evaluations, s.simulated_steps, s.virtual_time_s};
+       }},
+  };
+
+  proto::BenchReport report;
+  report.set_hardware_threads(all);
+  const double budget = seconds / static_cast<double>(cases.size() * 2);
+  std::printf("%-10s %7s %16s %16s %9s %7s\n", "name", "threads", "evaluations/h", "robot-steps/s",
+              "wall_s", "repeats");
+  std::map<std::string, std::map<unsigned, double>> eph;
+  for (const auto& c : cases) {
+    for (unsigned t : {1u, all}) {
+      const Measured m = measure([&] { return c.run(t); }, budget);
+      auto* r = report.add_results();
+      r->set_name(c.name);
+      r->set_threads(t);
+      r->set_evaluations_per_hour(static_cast<double>(m.work.evaluations) * 3600.0 /
+                                  m.median_wall_s);
+      r->set_robot_steps_per_s(static_cast<double>(m.work.simulated_steps * clones) /
+                               m.median_wall_s);
+      r->set_wall_s(m.median_wall_s);
+      r->set_repeats(m.repeats);
+      r->set_evaluations(m.work.evaluations);
+      if (m.work.virtual_s > 0) {
+        r->set_virtual_to_wall(m.work.virtual_s / m.median_wall_s);
+      }
+      eph[c.name][t] = r->evaluations_per_hour();
+      std::printf("%-10s %7u %16.0f %16.0f %9.3f %7u\n", c.name.c_str(), t,
+                  r->evaluations_per_hour(), r->robot_steps_per_s(), r->wall_s(), r->repeats());
+      std::fflush(stdout);
+      if (all == 1) {
+        break;
+      }
+    }
+  }
+  for (const auto& [name, by_threads] : eph) {
+    (*report.mutable_speedup())[name] = by_threads.at(all) / by_threads.at(1);
+  }
+  report.set_runtime_overhead(1.0 - eph["evolve"][1] / eph["bare_mix"][1]);
+  report.set_runtime_overhead_all_threads(1.0 - eph["evolve"][all] / eph["bare_mix"][all]);
+  rusage usage{};
+  getrusage(RUSAGE_SELF, &usage);
+  report.set_peak_rss_mb(static_cast<double>(usage.ru_maxrss) / 1024.0);
+
+  std::printf("\nspeed-up, %u threads over 1:", all);
+  for (const auto& [name, ratio] : report.speedup()) {
+    std::printf("  %s %.2fx", name.c_str(), ratio);
+  }
+  std::printf("\nruntime overhead (evolve vs bare_mix): %.1f %% at 1 thread, %.1f %% at %u\n",
+              100.0 * report.runtime_overhead(), 100.0 * report.runtime_overhead_all_threads(),
+              all);
+  for (const auto& r : report.results()) {
+    if (r.name() == "swarm8") {
+      std::printf("swarm8 at %u threads: %.0f virtual seconds per wall second\n", r.threads(),
+                  r.virtual_to_wall());
+    }
+  }
+  std::printf("peak memory: %.1f MB\n", report.peak_rss_mb());
+  if (const auto path = options.get("json")) {
+    std::ofstream out(*path);
+    out << cli::to_json(report) << "\n";
+    if (!out) {
+      throw std::runtime_error("--json: cannot write '" + *path + "'");
+    }
+  }
+  return 0;
+}
+
+} // namespace
+
+const Command& bench_command() {
+  static const Command command{
+      {"bench",
+       "Measure throughput in evaluations per hour: the bare embedded evaluation loop (no "
+       "actors; full-length evaluations and a GA run's real mix), adea evolve's pipeline, and an "
+       "8-robot adea swarm under the virtual clock, each on 1 and on all hardware threads, as "
+       "medians over repeats of a fixed amount of work. Prints a table, the speed-ups, the "
+       "runtime's overhead and peak memory.",
+       {
+           {"seconds", "S", "rough total time to spend on repeats (each case runs >= 3 times)",
+            "60"},
+           {"json", "FILE", "also write the results as JSON to FILE", ""},
+           {"config", "FILE", "text-format adea.proto.Config (see proto/adea/config.proto)", ""},
+           {"set", "PATH=VALUE", "override one config field", "", true},
+       }},
+      &run};
+  return command;
+}
+
+} // namespace adea::app

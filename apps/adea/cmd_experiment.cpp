@@ -1,0 +1,94 @@
+// `adea experiment FILE --out DIR`: the paper's section III (or a sweep) as one command.
+#include <unistd.h>
+
+#include <cstdio>
+
+#include "apps/adea/commands.hpp"
+#include "apps/experiment/experiment_plan.hpp"
+#include "apps/experiment/experiment_runner.hpp"
+#include "apps/experiment/progress_bar.hpp"
+
+namespace adea::app {
+
+namespace {
+
+std::string describe(const experiment::Point& p, const experiment::PlannedRun& r) {
+  std::string s = "run " + std::to_string(r.run) + " (group " + std::to_string(p.group_size);
+  if (!p.param.empty()) {
+    s += ", " + p.param + "=" + p.value;
+  }
+  return s + ", seed " + std::to_string(r.seed) + ")";
+}
+
+int run(const cli::ParsedOptions& options) {
+  const std::string file = options.positional(0);
+  const auto out = options.get("out");
+  if (!out || out->empty()) {
+    throw cli::UsageError("--out DIR is required (results go to DIR/results.sqlite)");
+  }
+  const auto plan = experiment::load_experiment(file);
+
+  experiment::RunnerOptions o;
+  o.out_dir = *out;
+  o.experiment_file = file;
+  o.threads = static_cast<unsigned>(*options.get_int("threads", 0, 1024));
+  // A bar on a terminal; in a log, one plain line per finished run instead.
+  const bool tty = isatty(STDERR_FILENO) != 0 && !options.has("quiet");
+  const bool lines = !tty && !options.has("quiet");
+  experiment::ProgressBar bar(stderr);
+  if (tty) {
+    o.on_progress = [&](const experiment::Progress& p) { bar.update(p); };
+  }
+  o.on_run_done = [&](const experiment::Progress& p, const experiment::Point& point,
+                      const experiment::PlannedRun& r) {
+    if (tty) {
+      bar.update(p, true);
+    } else if (lines) {
+      std::fprintf(stderr, "[experiment] %s done: runs %llu/%llu, elapsed %s\n",
+                   describe(point, r).c_str(), static_cast<unsigned long long>(p.runs_done),
+                   static_cast<unsigned long long>(p.runs_total),
+                   experiment::format_duration(p.wall_s).c_str());
+    }
+  };
+  std::printf(
+      "experiment        %s: %zu points x %u runs, %u generations, into %s/results.sqlite\n",
+      file.c_str(), plan.points.size(), plan.experiment.runs_per_point(),
+      plan.experiment.generations(), o.out_dir.c_str());
+  std::fflush(stdout);
+  const auto p = experiment::run_experiment(plan, o);
+  if (tty) {
+    bar.finish();
+  }
+  std::printf("runs              %llu (%llu already done before this start)\n",
+              static_cast<unsigned long long>(p.runs_total),
+              static_cast<unsigned long long>(p.runs_resumed));
+  std::printf("robot-generations %llu\n", static_cast<unsigned long long>(p.generations_total));
+  std::printf("wall time         %.1f s\n", p.wall_s);
+  std::printf("results           %s/results.sqlite (adea export %s, adea plot %s)\n",
+              o.out_dir.c_str(), o.out_dir.c_str(), o.out_dir.c_str());
+  return 0;
+}
+
+} // namespace
+
+const Command& experiment_command() {
+  static const Command command{
+      {"experiment",
+       "Run a matrix of virtual swarms described by a text-format adea.proto.Experiment "
+       "(proto/adea/experiment.proto: base config, group_sizes, runs_per_point, generations, "
+       "seed, sweeps) into DIR/results.sqlite: a runs table (run, point, replicate, group_size, "
+       "seed, param, value, status) and the tables of `adea swarm` keyed by run. Several swarms "
+       "run at once, one thread each; results do not depend on --threads. Started again with "
+       "the same FILE and DIR, a killed experiment resumes: done runs are kept, the others "
+       "redone; a DIR holding a different experiment is refused.",
+       {
+           {"out", "DIR", "where results.sqlite is written (required)", ""},
+           {"threads", "T", "swarms run at once, one thread each (0: all hardware threads)", "0"},
+           {"quiet", "", "no progress bar or per-run lines", ""},
+       },
+       {{"FILE", "the experiment, e.g. experiments/paper.textproto"}}},
+      &run};
+  return command;
+}
+
+} // namespace adea::app

@@ -1,0 +1,42 @@
+// `adea export DIR`: every table of DIR/results.sqlite to CSV.
+#include <cstdio>
+#include <filesystem>
+
+#include "actors/results_db.hpp"
+#include "apps/adea/commands.hpp"
+#include "apps/experiment/csv_export.hpp"
+
+namespace adea::app {
+
+namespace {
+
+int run(const cli::ParsedOptions& options) {
+  const std::string dir = options.positional(0);
+  const std::string to = options.get("to").value_or("");
+  const std::string out = to.empty() ? (std::filesystem::path(dir) / "csv").string() : to;
+  const auto tables = experiment::export_csv(
+      (std::filesystem::path(dir) / actors::ResultsDb::kFileName).string(), out);
+  for (const auto& t : tables) {
+    std::printf("%-12s %10llu rows  %s\n", t.table.c_str(), static_cast<unsigned long long>(t.rows),
+                t.file.c_str());
+  }
+  return 0;
+}
+
+} // namespace
+
+const Command& export_command() {
+  static const Command command{
+      {"export",
+       "Write every table of DIR/results.sqlite (from `adea experiment` or `adea swarm`) to "
+       "OUTDIR/<table>.csv, a header row of column names first; REALs round-trip exactly, text "
+       "with commas is quoted.",
+       {
+           {"to", "OUTDIR", "where the CSV files go (default: DIR/csv)", ""},
+       },
+       {{"DIR", "the directory holding results.sqlite"}}},
+      &run};
+  return command;
+}
+
+} // namespace adea::app

@@ -1,0 +1,101 @@
+// `adea world`: the arena as a TCP server for `adea-robot --hal tcp:...` processes.
+#include <pthread.h>
+#include <signal.h>
+
+#include <atomic>
+#include <cstdio>
+#include <cstdlib>
+#include <thread>
+
+#include "actors/world_server.hpp"
+#include "apps/adea/commands.hpp"
+#include "apps/cli/config_loader.hpp"
+#include "hal/tcp_backend.hpp"
+#include "sim/model.hpp"
+
+namespace adea::app {
+
+namespace {
+
+double parse_speed(const std::string& s) {
+  char* end = nullptr;
+  const double v = std::strtod(s.c_str(), &end);
+  if (end == s.c_str() || *end != '\0' || !(v > 0.0) || v > 1000.0) {
+    throw cli::UsageError("--speed: expected a number in (0, 1000], got '" + s + "'");
+  }
+  return v;
+}
+
+int run(const cli::ParsedOptions& options) {
+  // Signals are taken by a thread with sigwait, so the server stops as an ordinary request.
+  sigset_t set;
+  sigemptyset(&set);
+  sigaddset(&set, SIGINT);
+  sigaddset(&set, SIGTERM);
+  pthread_sigmask(SIG_BLOCK, &set, nullptr);
+
+  const auto config = cli::load_config(options.get("config"), options.all("set"));
+  actors::WorldServerConfig w;
+  const auto model = sim::make_model(config.sim());
+  w.params = sim::make_world_params(config.world(), model.sensor_table);
+  w.robots = static_cast<std::uint32_t>(*options.get_int("robots", 1, 100000));
+  w.seed = *options.get_u64("seed");
+  w.speed = parse_speed(*options.get("speed"));
+  const auto listen = options.get("listen");
+  if (!listen) {
+    throw cli::UsageError("--listen HOST:PORT is required (e.g. 127.0.0.1:0)");
+  }
+  try {
+    const auto where = hal::parse_host_port(*listen);
+    w.host = where.first;
+    w.port = where.second;
+  } catch (const std::invalid_argument& e) {
+    throw cli::UsageError(std::string("--listen: ") + e.what());
+  }
+  actors::WorldServer server(w);
+  // The first stdout line is the contract with scripts that asked for port 0.
+  std::printf("listening %s:%u robots %u speed %g\n", w.host.c_str(), server.port(), w.robots,
+              w.speed);
+  std::fflush(stdout);
+  std::atomic<bool> stopping{false};
+  std::thread stopper([&] {
+    int sig = 0;
+    sigwait(&set, &sig);
+    stopping = true;
+    server.stop();
+  });
+  server.run();
+  std::fprintf(stderr, "adea world: stopped after %llu ticks, %llu connections closed for errors\n",
+               static_cast<unsigned long long>(server.ticks()),
+               static_cast<unsigned long long>(server.closed_for_errors()));
+  if (!stopping) { // run() ended on its own: wake the stopper so that it can be joined
+    pthread_kill(stopper.native_handle(), SIGTERM);
+  }
+  stopper.join();
+  return 0;
+}
+
+} // namespace
+
+const Command& world_command() {
+  static const Command command{
+      {"world",
+       "Serve the arena to adea-robot processes over TCP: N bodies in the world's physics and "
+       "IR medium, on the wall clock. Each robot connects with --hal tcp:HOST:PORT and its id; "
+       "a robot that disconnects leaves its body standing, a robot reconnecting with the same "
+       "id gets it back. Prints 'listening HOST:PORT ...' as its first line; SIGINT/SIGTERM "
+       "stops it.",
+       {
+           {"listen", "HOST:PORT", "address to listen on (port 0: any free one, printed)", ""},
+           {"robots", "N", "bodies in the arena (robot ids 0..N-1)", "4"},
+           {"speed", "K", "world seconds per wall second", "1"},
+           {"seed", "S", "seed of the start poses and the world's noise", "1"},
+           {"config", "FILE", "text-format adea.proto.Config (world and sim parts used)", ""},
+           {"set", "PATH=VALUE", "override one config field, e.g. world.ir_range_mm=200", "", true},
+       },
+       {}},
+      &run};
+  return command;
+}
+
+} // namespace adea::app

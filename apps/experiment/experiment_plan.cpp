@@ -1,0 +1,141 @@
+#include "apps/experiment/experiment_plan.hpp"
+
+#include <google/protobuf/text_format.h>
+
+#include "apps/cli/config_loader.hpp"
+#include "sim/config_error.hpp"
+#include "sim/genetic_algorithm.hpp"
+#include "sim/model.hpp"
+#include "sim/rng.hpp"
+#include "sim/world_physics.hpp"
+
+namespace adea::experiment {
+
+namespace {
+
+// The bounds that keep a mistyped number from starting a run that would never end.
+constexpr std::uint32_t kMaxGroupSize = 1000;
+constexpr std::uint32_t kMaxRunsPerPoint = 100000;
+constexpr std::uint32_t kMaxGenerations = 1000000;
+
+void check_counts(const proto::Experiment& e) {
+  if (e.group_sizes_size() == 0) {
+    throw sim::ConfigError("group_sizes", "is empty: give at least one, e.g. group_sizes: [2, 4]");
+  }
+  for (const auto g : e.group_sizes()) {
+    if (g < 1 || g > kMaxGroupSize) {
+      throw sim::ConfigError("group_sizes", "each must lie in [1, " +
+                                                std::to_string(kMaxGroupSize) + "], got " +
+                                                std::to_string(g));
+    }
+  }
+  if (e.runs_per_point() < 1 || e.runs_per_point() > kMaxRunsPerPoint) {
+    throw sim::ConfigError("runs_per_point", "must lie in [1, " + std::to_string(kMaxRunsPerPoint) +
+                                                 "], got " + std::to_string(e.runs_per_point()));
+  }
+  if (e.generations() < 1 || e.generations() > kMaxGenerations) {
+    throw sim::ConfigError("generations", "must lie in [1, " + std::to_string(kMaxGenerations) +
+                                              "], got " + std::to_string(e.generations()));
+  }
+}
+
+// Throws ConfigError naming the field if the swarm would refuse this configuration.
+void validate_config(const proto::Config& config) {
+  const auto model = sim::make_model(config.sim());
+  sim::make_ga_params(config.ga());
+  sim::make_world_params(config.world(), model.sensor_table);
+}
+
+// The base configuration with `field=value` applied, as `--set` would; errors name the sweep.
+proto::Config with_override(const proto::Config& base, const std::string& field,
+                            const std::string& value, int sweep_index) {
+  const std::string where = "sweep[" + std::to_string(sweep_index) + "] field \"" + field + "\"";
+  proto::Config config = base;
+  try {
+    cli::apply_override(field + "=" + value, config);
+    validate_config(config);
+  } catch (const sim::ConfigError& e) {
+    throw sim::ConfigError(where, "value \"" + value + "\": " + e.what());
+  }
+  return config;
+}
+
+} // namespace
+
+std::uint64_t run_seed(std::uint64_t experiment_seed, std::uint32_t point,
+                       std::uint32_t replicate) {
+  return sim::derive_seed(experiment_seed, point, sim::StreamPurpose::experiment_run, replicate) &
+         0x7fffffffffffffffULL;
+}
+
+Plan plan_experiment(const std::string& text, const std::string& source) {
+  Plan plan;
+  cli::merge_text_format(text, source, plan.experiment);
+  const auto& e = plan.experiment;
+  check_counts(e);
+
+  proto::Config base = e.base();
+  cli::load_sensor_table_csv(base);
+  validate_config(base);
+
+  // The configurations, one per sweep value, in file order; a single base one without a sweep.
+  struct Variant {
+    std::string param, value;
+    proto::Config config;
+  };
+  std::vector<Variant> variants;
+  if (e.sweep_size() == 0) {
+    variants.push_back({"", "", base});
+  }
+  for (int s = 0; s < e.sweep_size(); ++s) {
+    const auto& sweep = e.sweep(s);
+    const std::string where = "sweep[" + std::to_string(s) + "]";
+    if (sweep.field().empty()) {
+      throw sim::ConfigError(where + ".field", "is empty: name a config field, e.g. "
+                                               "\"ga.mutation_rate\"");
+    }
+    if (sweep.field() == "group_size" || sweep.field() == "group_sizes") {
+      throw sim::ConfigError(where + ".field",
+                             "\"" + sweep.field() + "\": group size is varied by group_sizes");
+    }
+    if (sweep.values_size() == 0) {
+      throw sim::ConfigError(where + ".values", "is empty for field \"" + sweep.field() + "\"");
+    }
+    for (const auto& v : sweep.values()) {
+      variants.push_back({sweep.field(), v, with_override(base, sweep.field(), v, s)});
+    }
+  }
+
+  // Points: variant-major, then group size, so that a sweep's points sit together.
+  for (const auto& v : variants) {
+    for (const auto g : e.group_sizes()) {
+      Point p;
+      p.index = static_cast<std::uint32_t>(plan.points.size());
+      p.group_size = g;
+      p.param = v.param;
+      p.value = v.value;
+      p.config = v.config;
+      plan.points.push_back(std::move(p));
+    }
+  }
+  const std::uint64_t total = static_cast<std::uint64_t>(plan.points.size()) * e.runs_per_point();
+  if (total > 0xffffffffULL) {
+    throw sim::ConfigError("runs_per_point", "makes " + std::to_string(total) +
+                                                 " runs, more than a run number holds");
+  }
+  for (const auto& p : plan.points) {
+    for (std::uint32_t r = 0; r < e.runs_per_point(); ++r) {
+      plan.runs.push_back(
+          {p.index * e.runs_per_point() + r, p.index, r, run_seed(e.seed(), p.index, r)});
+    }
+  }
+
+  google::protobuf::TextFormat::PrintToString(e, &plan.canonical_text);
+  return plan;
+}
+
+Plan load_experiment(const std::string& path) {
+  return plan_experiment(cli::read_file(path, "experiment FILE"), path);
+}
+
+} // namespace adea::experiment

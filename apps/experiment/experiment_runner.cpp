@@ -1,0 +1,173 @@
+#include "apps/experiment/experiment_runner.hpp"
+
+#include <atomic>
+#include <chrono>
+#include <deque>
+#include <exception>
+#include <filesystem>
+#include <map>
+#include <mutex>
+#include <thread>
+#include <vector>
+
+#include "actors/results_db.hpp"
+#include "actors/swarm.hpp"
+#include "apps/cli/options.hpp"
+
+namespace adea::experiment {
+
+namespace {
+
+namespace fs = std::filesystem;
+
+// Records the plan, or checks that DIR already holds this very plan; returns the runs to do.
+std::deque<PlannedRun> prepare(actors::ResultsDb& db, const Plan& plan,
+                               const RunnerOptions& options) {
+  const auto recorded = db.meta("experiment");
+  if (recorded && *recorded != plan.canonical_text) {
+    throw cli::UsageError(
+        db.path() + " holds a different experiment than " + options.experiment_file +
+        " (meta 'experiment' differs; see `sqlite3 " + db.path() +
+        " \"SELECT value FROM meta WHERE key='experiment'\"`): resume only with the same file, "
+        "or give a new --out DIR");
+  }
+  if (!recorded && (db.count_rows("generations") > 0 || db.count_rows("runs") > 0)) {
+    throw cli::UsageError(db.path() + " holds results that are not an experiment's (no meta "
+                                      "'experiment'): give a new --out DIR");
+  }
+  db.set_meta("experiment", plan.canonical_text);
+  db.set_meta("experiment_file", options.experiment_file);
+  db.set_meta("seed", std::to_string(plan.experiment.seed()));
+  db.set_meta("generations", std::to_string(plan.experiment.generations()));
+  db.set_meta("runs_per_point", std::to_string(plan.experiment.runs_per_point()));
+  for (const auto& r : plan.runs) {
+    const auto& p = plan.points[r.point];
+    db.add_run({r.run, r.point, r.replicate, p.group_size, r.seed, p.param, p.value, "pending"});
+  }
+  std::deque<PlannedRun> todo;
+  std::map<std::uint32_t, std::string> status;
+  for (const auto& row : db.runs()) {
+    status[row.run] = row.status;
+  }
+  for (const auto& r : plan.runs) {
+    if (status[r.run] != "done") {
+      // A run that was going when the process died: it cannot have rows here (they arrive with
+      // "done" in one transaction), but an older or hand-edited file might.
+      db.delete_run(r.run);
+      db.set_run_status(r.run, "pending");
+      todo.push_back(r);
+    }
+  }
+  db.commit();
+  return todo;
+}
+
+} // namespace
+
+Progress run_experiment(const Plan& plan, const RunnerOptions& options) {
+  const auto wall_start = std::chrono::steady_clock::now();
+  auto db = actors::ResultsDb::open(options.out_dir);
+  std::deque<PlannedRun> todo = prepare(db, plan, options);
+
+  const fs::path partial_root = fs::path(options.out_dir) / "partial";
+  fs::remove_all(partial_root); // whatever a killed attempt left
+  fs::create_directories(partial_root);
+
+  Progress progress;
+  progress.runs_total = plan.runs.size();
+  for (const auto& r : plan.runs) {
+    progress.generations_total +=
+        static_cast<std::uint64_t>(plan.points[r.point].group_size) * plan.experiment.generations();
+  }
+  progress.runs_done = progress.runs_total - todo.size();
+  progress.runs_resumed = progress.runs_done;
+  progress.generations_done = progress.generations_total;
+  for (const auto& r : todo) {
+    progress.generations_done -=
+        static_cast<std::uint64_t>(plan.points[r.point].group_size) * plan.experiment.generations();
+  }
+  progress.generations_resumed = progress.generations_done;
+
+  std::mutex mutex; // guards db, todo, progress and the callbacks
+  std::exception_ptr failure;
+  std::atomic<bool> stop{false};
+  const auto elapsed = [&] {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+  };
+
+  const auto worker = [&] {
+    for (;;) {
+      PlannedRun r;
+      {
+        std::lock_guard lock(mutex);
+        if (stop || todo.empty()) {
+          return;
+        }
+        r = todo.front();
+        todo.pop_front();
+      }
+      const Point& p = plan.points[r.point];
+      const fs::path dir = partial_root / ("run-" + std::to_string(r.run));
+      try {
+        {
+          std::lock_guard lock(mutex);
+          db.set_run_status(r.run, "running");
+          db.commit();
+        }
+        actors::SwarmOptions o;
+        o.config = p.config;
+        o.robots = p.group_size;
+        o.generations = plan.experiment.generations();
+        o.seed = r.seed;
+        o.threads = 1; // the parallelism is across swarms
+        o.out_dir = dir.string();
+        o.run = r.run;
+        o.on_generation = [&](const proto::GenerationReport&) {
+          std::lock_guard lock(mutex);
+          ++progress.generations_done;
+          progress.wall_s = elapsed();
+          if (options.on_progress) {
+            options.on_progress(progress);
+          }
+        };
+        actors::run_swarm(o);
+        {
+          std::lock_guard lock(mutex);
+          db.import_run((dir / actors::ResultsDb::kFileName).string(), r.run);
+          ++progress.runs_done;
+          progress.wall_s = elapsed();
+          if (options.on_run_done) {
+            options.on_run_done(progress, p, r);
+          }
+        }
+        fs::remove_all(dir);
+      } catch (...) {
+        std::lock_guard lock(mutex);
+        if (!failure) {
+          failure = std::current_exception();
+        }
+        stop = true;
+        return;
+      }
+    }
+  };
+
+  unsigned threads = options.threads ? options.threads : std::thread::hardware_concurrency();
+  threads = std::max(1u, std::min<unsigned>(threads, static_cast<unsigned>(todo.size())));
+  std::vector<std::thread> pool;
+  for (unsigned i = 0; i < threads && !todo.empty(); ++i) {
+    pool.emplace_back(worker);
+  }
+  for (auto& t : pool) {
+    t.join();
+  }
+  if (failure) {
+    std::rethrow_exception(failure);
+  }
+  db.commit();
+  fs::remove_all(partial_root);
+  progress.wall_s = elapsed();
+  return progress;
+}
+
+} // namespace adea::experiment

@@ -1,0 +1,212 @@
+// adea-robot: one robot's actor group (GA, simulation pool, SPI driver, IR transceiver) on the
+// real clock, for a physical e-puck (--hal spidev:...) or a remote world (--hal tcp:...).
+// Links no world code: the world is whatever is on the other side of the hal.
+#include <pthread.h>
+#include <signal.h>
+
+#include <google/protobuf/text_format.h>
+
+#include <atomic>
+#include <cstdio>
+#include <ctime>
+#include <exception>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "actors/recorder.hpp"
+#include "actors/results_db.hpp"
+#include "actors/robot_group.hpp"
+#include "apps/cli/config_loader.hpp"
+#include "apps/cli/options.hpp"
+#include "apps/robot/robot_hal.hpp"
+#include "sim/config_error.hpp"
+#include "sim/model.hpp"
+
+namespace {
+
+using namespace adea;
+
+const cli::CommandSpec& spec() {
+  static const cli::CommandSpec s{
+      "adea-robot",
+      "Run one robot: its GA, embedded simulator, SPI driver and IR transceiver on the real "
+      "clock, talking to an e-puck over Linux spidev or to an `adea world` over TCP. SIGINT or "
+      "SIGTERM stops the motors (a zero-speed frame) and exits 0.",
+      {
+          {"id", "K", "this robot's id (its random streams and its body in a world)", "0"},
+          {"hal", "BACKEND", "spidev:/dev/spidevB.C (an e-puck) or tcp:HOST:PORT (adea world)", ""},
+          {"generations", "G", "generations to run, 0: until stopped", "0"},
+          {"seed", "S", "run seed; the robot's streams derive from (seed, id)", "1"},
+          {"sim-rate", "R",
+           "pace the embedded simulator to R steps per wall second (sets "
+           "ga.sim_rate_steps_per_s); without it, as fast as the CPU allows",
+           ""},
+          {"out", "DIR", "record generations, receptions, injections in DIR/results.sqlite", ""},
+          {"threads", "T", "runtime threads (0: all hardware threads)", "0"},
+          {"config", "FILE", "text-format adea.proto.Config (see proto/adea/config.proto)", ""},
+          {"set", "PATH=VALUE", "override one config field, e.g. sim.evaluation_steps=500", "",
+           true},
+          {"quiet", "", "no line per generation on stdout", ""},
+      },
+      {}};
+  return s;
+}
+
+float positive(float v, const char* field) {
+  if (!(v > 0.0f)) {
+    throw sim::ConfigError(field, "must be > 0, got " + std::to_string(v));
+  }
+  return v;
+}
+
+// SIGINT/SIGTERM are blocked in every thread (set before any is created) and taken here, so
+// that stopping is an ordinary request to the runtime, not work done inside a signal handler.
+class StopSignals {
+public:
+  StopSignals() {
+    sigemptyset(&set_);
+    sigaddset(&set_, SIGINT);
+    sigaddset(&set_, SIGTERM);
+    pthread_sigmask(SIG_BLOCK, &set_, nullptr);
+  }
+  void watch(runtime::Runtime& rt) {
+    thread_ = std::thread([this, &rt] {
+      const timespec poll{0, 100'000'000};
+      while (!done_) {
+        const int sig = sigtimedwait(&set_, nullptr, &poll);
+        if (sig == SIGINT || sig == SIGTERM) {
+          signalled_ = sig;
+          rt.request_stop();
+          return;
+        }
+      }
+    });
+  }
+  ~StopSignals() {
+    done_ = true;
+    if (thread_.joinable()) {
+      thread_.join();
+    }
+  }
+  int signalled() const { return signalled_; }
+
+private:
+  sigset_t set_;
+  std::thread thread_;
+  std::atomic<bool> done_{false};
+  std::atomic<int> signalled_{0};
+};
+
+int run(const cli::ParsedOptions& options, StopSignals& signals) {
+  const auto id = static_cast<std::uint32_t>(*options.get_int("id", 0, 1000000));
+  const auto generations =
+      static_cast<std::uint32_t>(*options.get_int("generations", 0, 100000000));
+  const auto seed = *options.get_u64("seed");
+  const auto threads = static_cast<unsigned>(*options.get_int("threads", 0, 1024));
+  const auto hal_spec = options.get("hal");
+  if (!hal_spec) {
+    throw cli::UsageError("--hal is required: spidev:/dev/spidevB.C or tcp:HOST:PORT");
+  }
+  proto::Config config = cli::load_config(options.get("config"), options.all("set"));
+  const bool paced = options.has("sim-rate");
+  if (paced) {
+    const auto rate = *options.get_int("sim-rate", 1, 100000000);
+    config.mutable_ga()->set_sim_rate_steps_per_s(static_cast<float>(rate));
+  }
+  const auto model = std::make_shared<const sim::Model>(sim::make_model(config.sim()));
+  const sim::GaParams ga = sim::make_ga_params(config.ga());
+  // The robot's hardware figures live in WorldConfig (tick, wheel speed, gene period); read
+  // them from the proto: the world's own validation (sim::make_world_params) is world code.
+  const auto& w = config.world();
+  const float tick_s = positive(w.tick_s(), "world.tick_s");
+  const float gene_period_s = positive(w.ir_gene_period_s(), "world.ir_gene_period_s");
+  const int max_speed = static_cast<int>(
+      positive(static_cast<float>(w.max_wheel_speed_steps_s()), "world.max_wheel_speed_steps_s"));
+
+  std::shared_ptr<actors::ResultsDb> db;
+  if (const auto out = options.get("out")) {
+    db = std::make_shared<actors::ResultsDb>(actors::ResultsDb::open(*out));
+    std::string config_text;
+    google::protobuf::TextFormat::PrintToString(config, &config_text);
+    db->set_meta("config", config_text);
+    db->set_meta("seed", std::to_string(seed));
+    db->set_meta("robot", std::to_string(id));
+    db->set_meta("hal", *hal_spec);
+    db->set_meta("clock", "real");
+    db->commit();
+  }
+
+  app::RobotHal hal = app::open_robot_hal(*hal_spec, id);
+
+  runtime::RuntimeOptions ro;
+  ro.clock = runtime::ClockKind::real_time;
+  ro.threads = threads;
+  runtime::Runtime rt(ro);
+  const bool quiet = options.has("quiet");
+  const auto recorder = rt.spawn("recorder", [&] {
+    return std::make_unique<actors::Recorder>(actors::RecorderConfig{
+        db, 0, 1, [quiet](const proto::GenerationReport& r) {
+          if (!quiet) {
+            std::printf("generation %u best %.4f mean %.4f t %.2f s\n", r.generation(),
+                        r.best_utility(), r.mean_utility(), r.t_end_s());
+            std::fflush(stdout);
+          }
+        }});
+  });
+  actors::RobotGroupConfig rc;
+  rc.robot = id;
+  rc.seed = seed;
+  rc.model = model;
+  rc.ga = ga;
+  rc.generations = generations;
+  rc.pace_by_cost = paced;
+  rc.bus = hal.bus;
+  rc.link = hal.link;
+  rc.max_wheel_speed_steps_s = max_speed;
+  rc.tick = actors::from_seconds(tick_s);
+  rc.gene_period = actors::from_seconds(gene_period_s);
+  rc.recorder = recorder;
+  const auto group = actors::spawn_robot_group(rt, rc);
+  rt.send(group.ga, proto::StartEvolution{});
+
+  signals.watch(rt);
+  rt.run_until_quiescent();
+  rt.shutdown(); // no actor can drive the wheels after this
+  // Motors first: the last frame the e-puck (or the world) sees says stand still.
+  hal.bus->exchange(proto::MotorCommand{});
+  const std::string hal_stats = hal.stats(); // before close: "lost" must mean lost while running
+  hal.close();
+  if (db) {
+    db->commit();
+  }
+  std::fprintf(stderr, "adea-robot %u: stopped (%s), motors at zero; %s\n", id,
+               signals.signalled() != 0 ? "signal" : "generations done", hal_stats.c_str());
+  return 0;
+}
+
+} // namespace
+
+int main(int argc, char** argv) {
+  StopSignals signals; // before any thread exists, so that every thread inherits the mask
+  const std::vector<std::string> args(argv + 1, argv + argc);
+  try {
+    const auto options = cli::parse_options(spec(), args);
+    if (options.help_requested()) {
+      std::string help = cli::format_help(spec(), "");
+      help.replace(0, 8, "usage: "); // format_help writes "usage: <program> <name>"
+      std::fputs(help.c_str(), stdout);
+      return 0;
+    }
+    return run(options, signals);
+  } catch (const cli::UsageError& e) {
+    std::fprintf(stderr, "adea-robot: %s\nsee 'adea-robot --help'\n", e.what());
+    return 2;
+  } catch (const sim::ConfigError& e) {
+    std::fprintf(stderr, "adea-robot: bad configuration: %s\n", e.what());
+    return 2;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "adea-robot: error: %s\n", e.what());
+    return 1;
+  }
+}

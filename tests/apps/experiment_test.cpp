@@ -1,0 +1,366 @@
+// `adea experiment`, `adea export`: the experiment file, the runs table and its seeds,
+// determinism across --threads, resume after SIGKILL, and CSV export.
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <sqlite3.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <array>
+#include <charconv>
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "apps/experiment/experiment_plan.hpp"
+#include "sim/config_error.hpp"
+#include "sim/rng.hpp"
+
+namespace {
+
+namespace fs = std::filesystem;
+
+// The issue's small experiment: 4 runs of 2 or 3 robots, 4 short generations.
+const std::string kSmall = R"(
+base { sim { evaluation_steps: 300 } }
+group_sizes: [2, 3]
+runs_per_point: 2
+generations: 4
+seed: 5
+)";
+
+const char* const kTables[] = {"generations", "evaluations", "receptions",
+                               "injections",  "runs",        "meta"};
+
+struct Outcome {
+  int status;
+  std::string out;
+};
+
+Outcome adea(const std::string& args) {
+  const std::string cmd = std::string(ADEA_BIN_DIR) + "/adea " + args + " 2>&1";
+  FILE* pipe = popen(cmd.c_str(), "r");
+  std::string out;
+  std::array<char, 4096> buf{};
+  while (std::fgets(buf.data(), buf.size(), pipe) != nullptr) {
+    out += buf.data();
+  }
+  const int status = pclose(pipe);
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
+}
+
+class ExperimentTest : public ::testing::Test {
+protected:
+  void SetUp() override {
+    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+    dir_ = fs::temp_directory_path() /
+           ("adea_experiment_test_" + std::to_string(getpid()) + "_" + info->name());
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+
+  std::string write(const std::string& name, const std::string& text) const {
+    const auto path = (dir_ / name).string();
+    std::ofstream(path) << text;
+    return path;
+  }
+  std::string out(const std::string& name) const { return (dir_ / name).string(); }
+
+  fs::path dir_;
+};
+
+// SQLite helpers: a table's rows as exact strings, sorted (row order is insertion order, which
+// depends on which run finished first; the rows themselves must not).
+struct Db {
+  explicit Db(const std::string& dir) {
+    const auto path = (fs::path(dir) / "results.sqlite").string();
+    EXPECT_EQ(sqlite3_open_v2(path.c_str(), &db, SQLITE_OPEN_READONLY, nullptr), SQLITE_OK) << path;
+    sqlite3_busy_timeout(db, 5000);
+  }
+  ~Db() { sqlite3_close_v2(db); }
+
+  std::vector<std::string> rows(const std::string& sql) const {
+    sqlite3_stmt* s = nullptr;
+    std::vector<std::string> out;
+    if (sqlite3_prepare_v2(db, sql.c_str(), -1, &s, nullptr) != SQLITE_OK) {
+      ADD_FAILURE() << sql << ": " << sqlite3_errmsg(db);
+      return out;
+    }
+    while (sqlite3_step(s) == SQLITE_ROW) {
+      std::string row;
+      for (int i = 0; i < sqlite3_column_count(s); ++i) {
+        if (sqlite3_column_type(s, i) == SQLITE_FLOAT) {
+          char buf[32];
+          row.append(buf, std::to_chars(buf, buf + 32, sqlite3_column_double(s, i)).ptr);
+        } else {
+          const auto* t = sqlite3_column_text(s, i);
+          row += t ? reinterpret_cast<const char*>(t) : "NULL";
+        }
+        row += '|';
+      }
+      out.push_back(row);
+    }
+    sqlite3_finalize(s);
+    return out;
+  }
+  std::vector<std::string> table(const std::string& name) const {
+    auto r = rows("SELECT * FROM " + name);
+    std::sort(r.begin(), r.end());
+    return r;
+  }
+  long long count(const std::string& sql) const {
+    const auto r = rows(sql);
+    return r.empty() ? -1 : std::stoll(r[0]);
+  }
+  sqlite3* db = nullptr;
+};
+
+void expect_same_tables(const std::string& a, const std::string& b) {
+  const Db da(a), db(b);
+  for (const char* t : kTables) {
+    const auto ra = da.table(t);
+    EXPECT_FALSE(ra.empty()) << t;
+    EXPECT_EQ(ra, db.table(t)) << "table " << t << " differs between " << a << " and " << b;
+  }
+}
+
+// --- the experiment file ---
+
+TEST(ExperimentPlan, PointsRunsAndSeeds) {
+  const auto plan = adea::experiment::plan_experiment(
+      kSmall + R"(sweep { field: "ga.mutation_rate" values: ["0.1", "0.3"] })", "test");
+  // 2 values x 2 group sizes, 2 runs each; variant-major, then group size
+  ASSERT_EQ(plan.points.size(), 4u);
+  ASSERT_EQ(plan.runs.size(), 8u);
+  EXPECT_EQ(plan.points[1].group_size, 3u);
+  EXPECT_EQ(plan.points[2].value, "0.3");
+  EXPECT_FLOAT_EQ(plan.points[2].config.ga().mutation_rate(), 0.3f);
+  EXPECT_EQ(plan.points[2].config.sim().evaluation_steps(), 300u); // base kept
+  for (std::uint32_t i = 0; i < plan.runs.size(); ++i) {
+    const auto& r = plan.runs[i];
+    EXPECT_EQ(r.run, i);
+    EXPECT_EQ(r.run, r.point * 2 + r.replicate);
+    EXPECT_EQ(r.seed, adea::sim::derive_seed(5, r.point, adea::sim::StreamPurpose::experiment_run,
+                                             r.replicate) &
+                          0x7fffffffffffffffULL);
+  }
+  EXPECT_NE(plan.runs[0].seed, plan.runs[1].seed);
+}
+
+void expect_config_error(const std::string& text, const std::string& needle) {
+  try {
+    adea::experiment::plan_experiment(text, "test.textproto");
+    ADD_FAILURE() << "accepted: " << text;
+  } catch (const adea::sim::ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find(needle), std::string::npos) << e.what();
+  }
+}
+
+TEST(ExperimentPlan, BadInputNamesTheField) {
+  expect_config_error(kSmall + "colour: 3", "colour");
+  expect_config_error("group_sizes: []", "group_sizes");
+  expect_config_error("group_sizes: [2, 0]", "group_sizes");
+  expect_config_error(kSmall + "runs_per_point: 0", "runs_per_point");
+  expect_config_error(kSmall + R"(sweep { field: "ga.nope" values: ["1"] })", "ga.nope");
+  expect_config_error(kSmall + R"(sweep { field: "ga.mutation_rate" values: ["1.5"] })", "1.5");
+  expect_config_error(kSmall + R"(sweep { field: "ga.mutation_rate" })", "values");
+  expect_config_error(kSmall + R"(sweep { field: "group_size" values: ["2"] })", "group_sizes");
+  expect_config_error("base { ga { mutation_rate: 7 } } group_sizes: [2]", "mutation_rate");
+}
+
+TEST_F(ExperimentTest, BadFilesExitWithStatus2) {
+  const auto unknown =
+      adea("experiment " + write("u.textproto", kSmall + "colour: 3") + " --out " + out("u"));
+  EXPECT_EQ(unknown.status, 2) << unknown.out;
+  EXPECT_NE(unknown.out.find("colour"), std::string::npos) << unknown.out;
+  const auto empty =
+      adea("experiment " + write("e.textproto", "runs_per_point: 2") + " --out " + out("e"));
+  EXPECT_EQ(empty.status, 2) << empty.out;
+  EXPECT_NE(empty.out.find("group_sizes"), std::string::npos) << empty.out;
+  const auto path =
+      adea("experiment " + write("p.textproto", kSmall + R"(sweep { field: "world.ir_rnage_mm"
+                                                                 values: ["70"] })") +
+           " --out " + out("p"));
+  EXPECT_EQ(path.status, 2) << path.out;
+  EXPECT_NE(path.out.find("world.ir_rnage_mm"), std::string::npos) << path.out;
+  const auto missing = adea("experiment " + out("nothing.textproto") + " --out " + out("m"));
+  EXPECT_EQ(missing.status, 2) << missing.out;
+  EXPECT_NE(missing.out.find("nothing.textproto"), std::string::npos) << missing.out;
+  EXPECT_EQ(adea("experiment --out " + out("x")).status, 2);
+}
+
+// --- running ---
+
+TEST_F(ExperimentTest, RunsTableAndSameResultsAtAnyThreadCount) {
+  const auto file = write("small.textproto", kSmall);
+  const auto one = adea("experiment " + file + " --out " + out("t1") + " --threads 1");
+  ASSERT_EQ(one.status, 0) << one.out;
+  const auto two = adea("experiment " + file + " --out " + out("t2") + " --threads 2");
+  ASSERT_EQ(two.status, 0) << two.out;
+  expect_same_tables(out("t1"), out("t2"));
+
+  const Db db(out("t1"));
+  const auto plan = adea::experiment::plan_experiment(kSmall, "test");
+  const auto runs = db.rows("SELECT run, point, replicate, group_size, seed, param, value, status "
+                            "FROM runs ORDER BY run");
+  ASSERT_EQ(runs.size(), 4u);
+  for (const auto& r : plan.runs) {
+    EXPECT_EQ(runs[r.run], std::to_string(r.run) + "|" + std::to_string(r.point) + "|" +
+                               std::to_string(r.replicate) + "|" +
+                               std::to_string(plan.points[r.point].group_size) + "|" +
+                               std::to_string(r.seed) + "|||done|");
+  }
+  // every robot of every run, every generation: (2 + 3) robots x 2 runs x 4 generations
+  EXPECT_EQ(db.count("SELECT COUNT(*) FROM generations"), 40);
+  EXPECT_EQ(db.count("SELECT COUNT(*) FROM evaluations"), 400);
+  EXPECT_GT(db.count("SELECT COUNT(*) FROM receptions"), 0); // (a pair far apart may hear none)
+  EXPECT_FALSE(fs::exists(fs::path(out("t1")) / "partial"));
+
+  // a run is the same swarm as `adea swarm` with its recorded seed
+  const auto swarm =
+      adea("swarm --robots 3 --generations 4 --seed " + std::to_string(plan.runs[2].seed) +
+           " --set sim.evaluation_steps=300 --threads 1 --quiet --out " + out("swarm"));
+  ASSERT_EQ(swarm.status, 0) << swarm.out;
+  const Db s(out("swarm"));
+  const auto key = [](const Db& d, const std::string& where) {
+    return d.rows("SELECT robot, generation, best_utility, mean_utility, best_genome, t_start, "
+                  "t_end FROM generations WHERE " +
+                  where + " ORDER BY robot, generation");
+  };
+  EXPECT_EQ(key(db, "run = 2"), key(s, "run = 0"));
+
+  // same command again: nothing to do, nothing changes
+  const auto again = adea("experiment " + file + " --out " + out("t1") + " --threads 2");
+  ASSERT_EQ(again.status, 0) << again.out;
+  EXPECT_NE(again.out.find("4 already done"), std::string::npos) << again.out;
+  expect_same_tables(out("t1"), out("t2"));
+}
+
+TEST_F(ExperimentTest, RefusesADirectoryOfAnotherExperiment) {
+  const auto file = write("small.textproto", kSmall);
+  ASSERT_EQ(adea("experiment " + file + " --out " + out("r") + " --quiet").status, 0);
+  const auto other = write("other.textproto", kSmall + "seed: 6");
+  const auto r = adea("experiment " + other + " --out " + out("r"));
+  EXPECT_EQ(r.status, 2) << r.out;
+  EXPECT_NE(r.out.find("different experiment"), std::string::npos) << r.out;
+  // a swarm's directory is not an experiment's either
+  ASSERT_EQ(adea("swarm --robots 2 --generations 1 --set sim.evaluation_steps=100 --quiet --out " +
+                 out("s"))
+                .status,
+            0);
+  const auto s = adea("experiment " + file + " --out " + out("s"));
+  EXPECT_EQ(s.status, 2) << s.out;
+  EXPECT_NE(s.out.find("not an experiment"), std::string::npos) << s.out;
+}
+
+// Starts adea in the background; the caller kills or waits for it.
+pid_t spawn_adea(const std::vector<std::string>& args) {
+  const pid_t pid = fork();
+  if (pid == 0) {
+    std::vector<char*> argv;
+    const std::string bin = std::string(ADEA_BIN_DIR) + "/adea";
+    argv.push_back(const_cast<char*>(bin.c_str()));
+    for (const auto& a : args) {
+      argv.push_back(const_cast<char*>(a.c_str()));
+    }
+    argv.push_back(nullptr);
+    std::freopen("/dev/null", "w", stdout);
+    std::freopen("/dev/null", "w", stderr);
+    execv(bin.c_str(), argv.data());
+    _exit(127);
+  }
+  return pid;
+}
+
+long long done_runs(const std::string& dir) {
+  const auto path = (fs::path(dir) / "results.sqlite").string();
+  if (!fs::exists(path)) {
+    return 0;
+  }
+  sqlite3* db = nullptr;
+  long long n = 0;
+  if (sqlite3_open_v2(path.c_str(), &db, SQLITE_OPEN_READONLY, nullptr) == SQLITE_OK) {
+    sqlite3_busy_timeout(db, 1000);
+    sqlite3_stmt* s = nullptr;
+    if (sqlite3_prepare_v2(db, "SELECT COUNT(*) FROM runs WHERE status = 'done'", -1, &s,
+                           nullptr) == SQLITE_OK &&
+        sqlite3_step(s) == SQLITE_ROW) {
+      n = sqlite3_column_int64(s, 0);
+    }
+    sqlite3_finalize(s);
+  }
+  sqlite3_close_v2(db);
+  return n;
+}
+
+TEST_F(ExperimentTest, KilledExperimentResumesToTheSameResults) {
+  const auto file = write("small.textproto", kSmall);
+  ASSERT_EQ(adea("experiment " + file + " --out " + out("whole") + " --quiet").status, 0);
+
+  // Kill after some but not all runs are done. A run takes tens of milliseconds, so a busy
+  // machine may finish before the poll sees it; then try again in a fresh directory.
+  bool killed_midway = false;
+  std::string dir;
+  for (int attempt = 0; attempt < 10 && !killed_midway; ++attempt) {
+    dir = out("killed" + std::to_string(attempt));
+    const pid_t pid = spawn_adea({"experiment", file, "--out", dir, "--threads", "1"});
+    ASSERT_GT(pid, 0);
+    int status = 0;
+    long long done = 0;
+    for (;;) {
+      done = done_runs(dir);
+      if (done >= 1 || waitpid(pid, &status, WNOHANG) == pid) {
+        break;
+      }
+      std::this_thread::sleep_for(std::chrono::microseconds(500));
+    }
+    if (done >= 1 && done < 4 && kill(pid, SIGKILL) == 0) {
+      waitpid(pid, &status, 0);
+      killed_midway = WIFSIGNALED(status) && done_runs(dir) < 4;
+    } else {
+      waitpid(pid, &status, 0);
+    }
+  }
+  ASSERT_TRUE(killed_midway) << "never caught the experiment between two runs";
+  const auto resumed = adea("experiment " + file + " --out " + dir + " --threads 2");
+  ASSERT_EQ(resumed.status, 0) << resumed.out;
+  EXPECT_EQ(resumed.out.find("(0 already done"), std::string::npos) << resumed.out;
+  expect_same_tables(out("whole"), dir);
+}
+
+// --- export ---
+
+TEST_F(ExperimentTest, ExportWritesEveryTableWithItsRows) {
+  const auto file = write("small.textproto", kSmall);
+  ASSERT_EQ(adea("experiment " + file + " --out " + out("x") + " --quiet").status, 0);
+  const auto r = adea("export " + out("x") + " --to " + out("csv"));
+  ASSERT_EQ(r.status, 0) << r.out;
+  const Db db(out("x"));
+  for (const char* t : kTables) {
+    const auto path = fs::path(out("csv")) / (std::string(t) + ".csv");
+    ASSERT_TRUE(fs::exists(path)) << path;
+    std::ifstream in(path);
+    std::string header;
+    std::getline(in, header);
+    EXPECT_EQ(header.rfind(std::string(t) == "meta" ? "key," : "run,", 0), 0u) << header;
+    // meta holds the experiment's text, whose newlines sit inside a quoted field
+    long long records = 0, quotes = 0;
+    for (std::string line; std::getline(in, line);) {
+      if (quotes % 2 == 0) {
+        ++records;
+      }
+      quotes += std::count(line.begin(), line.end(), '"');
+    }
+    EXPECT_EQ(records, db.count(std::string("SELECT COUNT(*) FROM ") + t)) << t;
+  }
+  EXPECT_EQ(adea("export " + out("none")).status, 1);
+}
+
+} // namespace
