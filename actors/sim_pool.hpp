@@ -20,9 +20,11 @@ struct SimPoolConfig {
   bool pace_by_cost = true;
   // Genomes per job, evaluated together by sim::evaluate_batch (results identical to the scalar
   // evaluator). Chunks depend only on the request, so results do not depend on thread count or
-  // timing. 8: a generation of 10 still spreads over 2 threads. 0 or 1: sim::evaluate_genome,
-  // one job per genome.
-  int batch_lanes = 8;
+  // timing. 1 (default): sim::evaluate_genome, one job per genome. Measured with bench_evolve
+  // (30 generations, seeds 1..8): one genome per job ran 2.2 k evaluations/s at 1 thread and
+  // 4.1 k at 2; chunks of 8 in the batch ran 0.65-0.8 k and 1.2 k, because a batch runs until its
+  // longest lane ends and a GA's early evaluations mostly end at once in a collision.
+  int batch_lanes = 1;
 };
 
 class SimPool : public runtime::Actor {

@@ -15,3 +15,10 @@ target_link_libraries(adea_sim PUBLIC adea_proto)
 # and 512-bit vectors hold a 16-lane batch in one register. None of these changes a result.
 set_source_files_properties(batch_evaluation.cpp PROPERTIES COMPILE_OPTIONS
                             "-fno-math-errno;-fvect-cost-model=unlimited;-mprefer-vector-width=512")
+# GCC 12's straight-line (SLP) vectoriser turns the complex-multiply shape of a 2-D rotation into
+# vfmaddsub in spite of -ffp-contract=off, so the sensor geometry's rounding would depend on the
+# instruction set (found: sensor_geometry.cpp, sense_distances). Without SLP there no multiply-add
+# is fused and a run is the same bytes on any x86-64. The batched evaluator checks which rounding
+# the scalar code has at start-up, so it matches either way.
+set_source_files_properties(sensor_geometry.cpp
+                            PROPERTIES COMPILE_OPTIONS "-fno-tree-slp-vectorize")

@@ -92,8 +92,13 @@ TEST(Timers, RealClockEveryKeepsItsPeriod) {
   rt.spawn<Ticker>("ticker", {}, Duration(20ms), &ticks);
   EXPECT_EQ(rt.run_for(210ms), RunResult::time_reached);
   rt.shutdown();
-  EXPECT_GE(ticks.size(), 8u);
+  // Wall-clock behaviour under a loaded host (sanitizers, parallel builds): a periodic timer may
+  // fire late but never early, and never more often than its period allows.
+  ASSERT_GE(ticks.size(), 2u);
   EXPECT_LE(ticks.size(), 11u);
+  for (std::size_t i = 0; i < ticks.size(); ++i) {
+    EXPECT_GE(ticks[i], Duration(20ms) * static_cast<int>(i + 1)) << "tick " << i;
+  }
 }
 
 } // namespace
