@@ -26,16 +26,4 @@ std::vector<EvaluationTask> ga_mix_workload(const proto::Config& config, std::ui
   return tasks;
 }
 
-std::vector<EvaluationTask> full_length_workload(const sim::Model& model, std::size_t count) {
-  // Turn away from the side that sees something: survives most start poses.
-  constexpr sim::Genome kAvoider{1, 1, 1, 1, 1, 1, 1, -1, -1, 1};
-  std::vector<EvaluationTask> tasks;
-  for (std::uint64_t seed = 1; tasks.size() < count && seed < 100 * count + 1000; ++seed) {
-    if (!sim::evaluate_genome(model, kAvoider, seed).aborted) {
-      tasks.push_back({kAvoider, seed});
-    }
-  }
-  return tasks;
-}
-
 } // namespace adea::actors

@@ -8,6 +8,7 @@ adea_add_library(adea_sim
   sensor_geometry.cpp
   genetic_algorithm.cpp
   sensor_table.cpp
+  workloads.cpp
   world_physics.cpp)
 target_link_libraries(adea_sim PUBLIC adea_proto)
 # The batched evaluator's lane loops must vectorise: std::sqrt only does so without errno (which

@@ -86,7 +86,7 @@ int run(const cli::ParsedOptions& options) {
   const std::uint32_t clones = model.clones;
 
   std::fprintf(stderr, "preparing workloads...\n");
-  const auto full = actors::full_length_workload(model, 64);
+  const auto full = sim::full_length_workload(model, 64);
   constexpr std::uint32_t kEvolveRuns = 4, kGenerations = 30;
   const auto mix = actors::ga_mix_workload(config, kEvolveRuns, kGenerations);
 

@@ -1,4 +1,5 @@
 // The command line as a researcher's script sees it: exit codes, error messages, JSON fields.
+#include "run_adea.hpp"
 #include <gtest/gtest.h>
 
 #include <array>
@@ -12,21 +13,9 @@
 
 namespace {
 
-struct Outcome {
-  int status;
-  std::string out; // stdout and stderr together
-};
-
+using adea::test_support::Outcome;
 Outcome run(const std::string& args) {
-  const std::string cmd = std::string(ADEA_BIN_DIR) + "/adea " + args + " 2>&1";
-  FILE* pipe = popen(cmd.c_str(), "r");
-  std::string out;
-  std::array<char, 4096> buf{};
-  while (std::fgets(buf.data(), buf.size(), pipe) != nullptr) {
-    out += buf.data();
-  }
-  const int status = pclose(pipe);
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
+  return adea::test_support::run_adea(args);
 }
 
 const std::string kGenome = "--genome 0.5,0.5,0.5,-0.5,-0.5,-0.5,1,-1,-1,1";

@@ -1,5 +1,6 @@
 // `adea experiment`, `adea export`: the experiment file, the runs table and its seeds,
 // determinism across --threads, resume after SIGKILL, and CSV export.
+#include "run_adea.hpp"
 #include <gtest/gtest.h>
 #include <signal.h>
 #include <sqlite3.h>
@@ -38,21 +39,9 @@ seed: 5
 const char* const kTables[] = {"generations", "evaluations", "receptions",
                                "injections",  "runs",        "meta"};
 
-struct Outcome {
-  int status;
-  std::string out;
-};
-
+using adea::test_support::Outcome;
 Outcome adea(const std::string& args) {
-  const std::string cmd = std::string(ADEA_BIN_DIR) + "/adea " + args + " 2>&1";
-  FILE* pipe = popen(cmd.c_str(), "r");
-  std::string out;
-  std::array<char, 4096> buf{};
-  while (std::fgets(buf.data(), buf.size(), pipe) != nullptr) {
-    out += buf.data();
-  }
-  const int status = pclose(pipe);
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
+  return adea::test_support::run_adea(args);
 }
 
 class ExperimentTest : public ::testing::Test {
