@@ -64,7 +64,9 @@ int run(const cli::ParsedOptions& options) {
   std::printf("generations       %llu (all robots)\n",
               static_cast<unsigned long long>(summary.generations));
   std::printf("evaluations       %llu\n", static_cast<unsigned long long>(summary.evaluations));
-  std::printf("virtual time      %.1f s\n", summary.virtual_time_s);
+  std::printf("%s      %.1f s\n",
+              o.clock == runtime::ClockKind::virtual_time ? "virtual time" : "clock time  ",
+              summary.virtual_time_s);
   std::printf("wall time         %.2f s\n", wall);
   std::printf("evaluations/hour  %.0f (wall clock)\n",
               wall > 0 ? static_cast<double>(summary.evaluations) * 3600.0 / wall : 0.0);
