@@ -18,7 +18,10 @@ run: build
 test: build
 	ctest --preset default
 
-# ASan + UBSan build of all tests, in build-asan/.
+# ASan + UBSan build of all tests, in build-asan/. Four supervision tests are left out there (see
+# the asan test preset): they throw on fibers, and ASan cannot follow the stack switches of
+# Debian's Boost.Context 1.74, which has no sanitizer annotations, so it aborts with a
+# stack-buffer-overflow inside its own __asan_handle_no_return. They run in `make test` and `make tsan`.
 asan: deps
 	cmake --preset asan
 	cmake --build --preset asan
