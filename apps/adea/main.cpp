@@ -17,12 +17,18 @@ const std::vector<const adea::app::Command*>& commands() {
   return all;
 }
 
+// Up to the first ". " (a full stop that ends a sentence, not the one in "results.sqlite").
+std::string first_sentence(const std::string& text) {
+  const auto end = text.find(". ");
+  return end == std::string::npos ? text : text.substr(0, end + 1);
+}
+
 void print_usage(std::FILE* out) {
   std::fprintf(out, "usage: adea <command> [options]\n\n"
                     "Accelerated Distributed Evolutionary Algorithm (O'Dowd, Winfield, Studley "
                     "2010) on virtual e-pucks.\n\ncommands:\n");
   for (const auto* c : commands()) {
-    std::string summary = c->spec.summary.substr(0, c->spec.summary.find('.') + 1);
+    std::string summary = first_sentence(c->spec.summary);
     std::fprintf(out, "  %-10s %s\n", c->spec.name.c_str(), summary.c_str());
   }
   std::fprintf(out, "\n'adea <command> --help' lists a command's options.\n");
