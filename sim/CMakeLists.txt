@@ -19,7 +19,7 @@ set_source_files_properties(batch_evaluation.cpp PROPERTIES COMPILE_OPTIONS
 # GCC 12's straight-line (SLP) vectoriser turns the complex-multiply shape of a 2-D rotation into
 # vfmaddsub in spite of -ffp-contract=off, so the sensor geometry's rounding would depend on the
 # instruction set (found: sensor_geometry.cpp, sense_distances). Without SLP there no multiply-add
-# is fused and a run is the same bytes on any x86-64. The batched evaluator checks which rounding
-# the scalar code has at start-up, so it matches either way.
+# is fused and a run is the same bytes on any x86-64 (and the batched evaluator, whose test
+# compares it with the scalar one exactly, needs no second rounding).
 set_source_files_properties(sensor_geometry.cpp
                             PROPERTIES COMPILE_OPTIONS "-fno-tree-slp-vectorize")

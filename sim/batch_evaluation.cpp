@@ -30,41 +30,6 @@ constexpr float kInf = kNothingSeen;
 // kinematics.cpp's kSeriesLimit: at or beyond it advance_pose() uses std::cos and std::sin.
 constexpr float kSeriesLimit = 0.25f;
 
-// GCC 12 compiles sense_distances()' rotations of a sensor's axis and left edge as one SLP
-// vfmaddsub (x = fma(hx, vx, -(hy vy)), y = fma(hy, vx, hx vy)) although the build says
-// -ffp-contract=off: the vectoriser's addsub pattern ignores it. Its results carry that rounding,
-// so the lanes must too; another compiler or target may not fuse. Rather than guess, ask the
-// compiled scalar code once: at this pose ps1's reading of the other body differs between the
-// two roundings (69.2158966 fused, 69.2159195 not), and body_distance() on its own has no FMA.
-bool scalar_fuses_view_rotations() {
-  static const bool fused = [] {
-    const Model model = default_model();
-    const Pose bodies[2] = {{{90.2058105f, -126.463234f}, {-0.949985325f, -0.312294394f}},
-                            {{-42.4890823f, -115.899216f}, {1.0f, 0.0f}}};
-    constexpr int kProbe = 4; // ps1
-    float seen[kInputs];
-    sense_distances(model, bodies, 2, 0, seen);
-    const SensorGeometry& s = model.sensors[kProbe];
-    const Vec2 h = bodies[0].heading;
-    const auto fused_rotate = [h](Vec2 v) {
-      return Vec2{std::fma(h.x, v.x, -(h.y * v.y)), std::fma(h.y, v.x, h.x * v.y)};
-    };
-    FieldOfView plain = place_sensor(s, bodies[0], model.cos_half_aperture);
-    FieldOfView fma_view = plain;
-    fma_view.axis = fused_rotate(s.axis);
-    fma_view.left_edge = fused_rotate(s.left_edge);
-    const float range = model.sensor_table.range_mm();
-    const float if_plain = body_distance(plain, bodies[1].position_mm, model.body_radius_mm, range);
-    const float if_fused =
-        body_distance(fma_view, bodies[1].position_mm, model.body_radius_mm, range);
-    if (if_plain == if_fused || (seen[kProbe] != if_plain && seen[kProbe] != if_fused)) {
-      throw std::logic_error("evaluate_batch: cannot tell how sense_distances() rounds");
-    }
-    return seen[kProbe] == if_fused;
-  }();
-  return fused;
-}
-
 // The model's numbers as the scalar code forms them (same expressions, so the same roundings),
 // once per batch instead of once per use.
 struct Constants {
@@ -83,8 +48,7 @@ struct Constants {
         collide_wall2((m.arena_radius_mm - m.body_radius_mm) *
                       (m.arena_radius_mm - m.body_radius_mm)),
         collide_gap2((2.0f * m.body_radius_mm) * (2.0f * m.body_radius_mm)),
-        per_step_products(m.fitness == FitnessReading::average_of_products),
-        fused_view(scalar_fuses_view_rotations()) {
+        per_step_products(m.fitness == FitnessReading::average_of_products) {
     for (const auto& p : m.sensor_table.points()) {
       table_d.push_back(p.distance_mm);
       table_raw.push_back(p.raw);
@@ -107,7 +71,6 @@ struct Constants {
   float max_speed, axle, step_s;
   float collide_wall2, collide_gap2; // find_collision()'s
   bool per_step_products;
-  bool fused_view; // see scalar_fuses_view_rotations()
   std::vector<float> table_d, table_raw, table_slope;
 };
 
@@ -208,9 +171,7 @@ template <int K> struct Lanes {
 };
 
 // sense_distances() for body `i` in every lane, into L.dist.
-// Fused: scalar_fuses_view_rotations(), as a template argument so that each loop has one rounding.
-template <int K, bool Fused>
-void sense(const Model& model, const Constants& c, Lanes<K>& L, int i) {
+template <int K> void sense(const Model& model, const Constants& c, Lanes<K>& L, int i) {
   const bool wall_always_near = c.wall_free <= 0.0f;
   const bool inner_nonpositive = c.inner <= 0.0f;
   for (int l = 0; l < K; ++l) {
@@ -239,18 +200,10 @@ void sense(const Model& model, const Constants& c, Lanes<K>& L, int i) {
       const float hy = L.hy[i][l];
       const float ox = L.px[i][l] + (hx * s.position_mm.x - hy * s.position_mm.y);
       const float oy = L.py[i][l] + (hy * s.position_mm.x + hx * s.position_mm.y);
-      float ax, ay, lx, ly;
-      if constexpr (Fused) {
-        ax = std::fma(hx, s.axis.x, -(hy * s.axis.y));
-        ay = std::fma(hy, s.axis.x, hx * s.axis.y);
-        lx = std::fma(hx, s.left_edge.x, -(hy * s.left_edge.y));
-        ly = std::fma(hy, s.left_edge.x, hx * s.left_edge.y);
-      } else {
-        ax = hx * s.axis.x - hy * s.axis.y;
-        ay = hy * s.axis.x + hx * s.axis.y;
-        lx = hx * s.left_edge.x - hy * s.left_edge.y;
-        ly = hy * s.left_edge.x + hx * s.left_edge.y;
-      }
+      const float ax = hx * s.axis.x - hy * s.axis.y;
+      const float ay = hy * s.axis.x + hx * s.axis.y;
+      const float lx = hx * s.left_edge.x - hy * s.left_edge.y;
+      const float ly = hy * s.left_edge.x + hx * s.left_edge.y;
       const float rx = hx * s.right_edge.x - hy * s.right_edge.y;
       const float ry = hy * s.right_edge.x + hx * s.right_edge.y;
       const std::int32_t wall_in_reach =
@@ -519,11 +472,7 @@ void run_batch(const Model& model, const Genome* genomes, const std::uint64_t* s
   }
   for (std::uint32_t step = 0; step < c.steps; ++step) {
     for (int i = 0; i < c.n; ++i) {
-      if (c.fused_view) {
-        sense<K, true>(model, c, L, i);
-      } else {
-        sense<K, false>(model, c, L, i);
-      }
+      sense<K>(model, c, L, i);
       draw_noise(L);
       activate(c, L);
       control(c, L, i);
