@@ -8,14 +8,6 @@
 
 namespace adea::actors {
 
-namespace {
-
-double seconds(runtime::Time t) {
-  return std::chrono::duration<double>(t).count();
-}
-
-} // namespace
-
 GaActor::GaActor(GaActorConfig config) : config_(std::move(config)) {
   sim::Rng rng(sim::derive_seed(config_.seed, config_.robot, sim::StreamPurpose::ga_init));
   population_ = sim::initial_population(config_.params, rng);
@@ -55,8 +47,8 @@ void GaActor::generation_evaluated(proto::GenerationEvaluated&& result, runtime:
   report.set_best_utility(utilities[order[0]]);
   report.set_mean_utility(static_cast<float>(sum / static_cast<double>(utilities.size())));
   *report.mutable_best_genome() = to_msg(population_[order[0]]);
-  report.set_t_start_s(seconds(generation_start_));
-  report.set_t_end_s(seconds(ctx.now()));
+  report.set_t_start_s(runtime::to_seconds(generation_start_));
+  report.set_t_end_s(runtime::to_seconds(ctx.now()));
   report.set_simulated_steps(result.simulated_steps());
   for (const auto& genome : population_) {
     *report.add_genomes() = to_msg(genome);
@@ -109,7 +101,7 @@ void GaActor::upload_collected(const proto::CollectedGenome& collected, runtime:
   const std::uint32_t replaced = sim::inject(next_, genome);
   if (config_.observer) {
     proto::Injection record;
-    record.set_t_s(seconds(ctx.now()));
+    record.set_t_s(runtime::to_seconds(ctx.now()));
     record.set_robot(config_.robot);
     record.set_generation(generation_ + 1);
     *record.mutable_genome() = collected.genome();

@@ -95,7 +95,7 @@ void IrTransceiver::receive(runtime::Context& ctx) {
     collected_.hear(p.index(), p.value());
     if (config_.recorder) {
       proto::Reception r;
-      r.set_t_s(std::chrono::duration<double>(ctx.now()).count());
+      r.set_t_s(runtime::to_seconds(ctx.now()));
       r.set_sender(p.sender());
       r.set_receiver(config_.robot);
       r.set_gene_index(p.index());

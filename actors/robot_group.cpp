@@ -7,10 +7,6 @@
 
 namespace adea::actors {
 
-runtime::Duration from_seconds(double s) {
-  return std::chrono::duration_cast<runtime::Duration>(std::chrono::duration<double>(s));
-}
-
 RobotGroup spawn_robot_group(runtime::Runtime& rt, const RobotGroupConfig& c) {
   const std::string id = "robot" + std::to_string(c.robot) + ".";
   RobotGroup g;

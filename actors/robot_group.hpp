@@ -38,6 +38,4 @@ struct RobotGroup {
 // Spawns the four actors named "robot<K>.<role>"; send the GA a proto::StartEvolution to begin.
 RobotGroup spawn_robot_group(runtime::Runtime& rt, const RobotGroupConfig& config);
 
-runtime::Duration from_seconds(double s);
-
 } // namespace adea::actors

@@ -90,8 +90,8 @@ void SimPool::collect(proto::GenerationEvaluated&& chunk, runtime::Context& ctx)
     ctx.send(requester_, std::move(answer_));
     return;
   }
-  const auto delay = runtime::Duration(static_cast<std::int64_t>(std::llround(cost_s * 1e9)));
-  ctx.after(delay, [this](runtime::Context& c) { c.send(requester_, std::move(answer_)); });
+  ctx.after(runtime::from_seconds(cost_s),
+            [this](runtime::Context& c) { c.send(requester_, std::move(answer_)); });
 }
 
 } // namespace adea::actors

@@ -84,11 +84,11 @@ SwarmSummary run_swarm(const SwarmOptions& o) {
     rc.generations = o.generations;
     rc.pace_by_cost = virtual_clock; // under the real clock the GA runs as fast as the host allows
     rc.bus = std::make_shared<hal::VirtualSpiBus>(ports[i]);
-    rc.link = std::make_shared<hal::VirtualIrLink>(
-        ports[i], [&rt] { return std::chrono::duration<double>(rt.now()).count(); });
+    rc.link = std::make_shared<hal::VirtualIrLink>(ports[i],
+                                                   [&rt] { return runtime::to_seconds(rt.now()); });
     rc.max_wheel_speed_steps_s = world.max_wheel_speed_steps_s;
-    rc.tick = from_seconds(world.tick_s);
-    rc.gene_period = from_seconds(world.ir_gene_period_s);
+    rc.tick = runtime::from_seconds(world.tick_s);
+    rc.gene_period = runtime::from_seconds(world.ir_gene_period_s);
     rc.recorder = recorder;
     gas.push_back(spawn_robot_group(rt, rc).ga);
   }
@@ -96,7 +96,7 @@ SwarmSummary run_swarm(const SwarmOptions& o) {
     rt.send(g, proto::StartEvolution{});
   }
   rt.run_until_quiescent();
-  summary.virtual_time_s = std::chrono::duration<double>(rt.now()).count();
+  summary.virtual_time_s = runtime::to_seconds(rt.now());
   if (world_actor != nullptr) { // the run has stopped: nothing else touches the world now
     summary.genes_delivered = world_actor->medium().delivered();
     summary.genes_lost = world_actor->medium().lost();

@@ -74,9 +74,7 @@ WorldActor::WorldActor(WorldActorConfig config)
 }
 
 void WorldActor::started(runtime::Context& ctx) {
-  const auto period = std::chrono::duration_cast<runtime::Duration>(
-      std::chrono::duration<double>(config_.params.tick_s));
-  ctx.every(period, [this](runtime::Context& c) { tick(c); });
+  ctx.every(runtime::from_seconds(config_.params.tick_s), [this](runtime::Context& c) { tick(c); });
 }
 
 void WorldActor::tick(runtime::Context& ctx) {
@@ -99,7 +97,7 @@ void WorldActor::tick(runtime::Context& ctx) {
       medium_.transmitted(i, p);
     }
   }
-  medium_.deliver(std::chrono::duration<double>(ctx.now()).count(), physics_, config_.ports);
+  medium_.deliver(runtime::to_seconds(ctx.now()), physics_, config_.ports);
 }
 
 } // namespace adea::actors

@@ -164,8 +164,8 @@ int run(const cli::ParsedOptions& options, StopSignals& signals) {
   rc.bus = hal.bus;
   rc.link = hal.link;
   rc.max_wheel_speed_steps_s = max_speed;
-  rc.tick = actors::from_seconds(tick_s);
-  rc.gene_period = actors::from_seconds(gene_period_s);
+  rc.tick = runtime::from_seconds(tick_s);
+  rc.gene_period = runtime::from_seconds(gene_period_s);
   rc.recorder = recorder;
   const auto group = actors::spawn_robot_group(rt, rc);
   rt.send(group.ga, proto::StartEvolution{});
