@@ -1,7 +1,7 @@
 #include "actors/evolution.hpp"
 
 #include "actors/ga_actor.hpp"
-#include "actors/report_sink.hpp"
+#include "actors/recorder.hpp"
 #include "actors/sim_pool.hpp"
 #include "runtime/runtime.hpp"
 #include "sim/model.hpp"
@@ -20,14 +20,15 @@ run_evolution(const EvolutionOptions& options,
   runtime::Runtime rt(runtime_options);
 
   EvolutionResult result;
+  // The recorder without a database: only the callback sees the reports.
   const auto sink = rt.spawn("reports", [&] {
-    return std::make_unique<ReportSink>(ReportCallbacks{[&](const proto::GenerationReport& r) {
-                                                          result.generations.push_back(r);
-                                                          if (on_generation) {
-                                                            on_generation(r);
-                                                          }
-                                                        },
-                                                        nullptr});
+    return std::make_unique<Recorder>(
+        RecorderConfig{nullptr, 0, 1, [&](const proto::GenerationReport& r) {
+                         result.generations.push_back(r);
+                         if (on_generation) {
+                           on_generation(r);
+                         }
+                       }});
   });
   const auto pool = rt.spawn("sim_pool", [&] {
     return std::make_unique<SimPool>(SimPoolConfig{model, params.sim_rate_steps_per_s, true});
