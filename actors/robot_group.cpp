@@ -12,7 +12,7 @@ RobotGroup spawn_robot_group(runtime::Runtime& rt, const RobotGroupConfig& c) {
   RobotGroup g;
   g.sim_pool = rt.spawn(id + "sim_pool", [c] {
     return std::make_unique<SimPool>(
-        SimPoolConfig{c.model, c.ga.sim_rate_steps_per_s, c.pace_by_cost});
+        SimPoolConfig{c.model, c.ga.sim_rate_steps_per_s, c.pace_by_cost, c.jobs_per_generation});
   });
   g.spi_driver = rt.spawn(id + "spi_driver", [c] {
     return std::make_unique<SpiDriver>(SpiDriverConfig{c.bus, c.model->activation_full_scale_raw,

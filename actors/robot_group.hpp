@@ -23,6 +23,7 @@ struct RobotGroupConfig {
   // runtime's clock (always under the virtual clock; under the real clock, to pace a desktop
   // like the board). false: as fast as the host computes.
   bool pace_by_cost = true;
+  int jobs_per_generation = 1; // SimPoolConfig's
   std::shared_ptr<hal::SpiBus> bus;
   std::shared_ptr<hal::IrLink> link;
   int max_wheel_speed_steps_s = 1000;

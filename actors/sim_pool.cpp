@@ -7,7 +7,6 @@
 #include "actors/genome_codec.hpp"
 #include "runtime/runtime.hpp"
 #include "sim/batch_evaluation.hpp"
-#include "sim/evaluation.hpp"
 
 namespace adea::actors {
 
@@ -35,8 +34,10 @@ void SimPool::evaluate(proto::EvaluateGeneration&& request, runtime::Context& ct
     answer_.add_outcomes();
   }
   const int total = request.genomes_size();
-  // Chunks of a fixed size in request order: what goes into a job depends only on the request.
-  const int chunk = std::clamp(config_.batch_lanes, 1, sim::kBatchLanes);
+  // Equal chunks in request order, one per job: what goes into a job depends only on the request
+  // and the configuration, never on timing (and no result depends on it at all: the batched
+  // evaluator gives every genome the scalar evaluator's result).
+  const int chunk = std::max(sim::chunk_size(total, config_.jobs_per_generation), 1);
   outstanding_ = static_cast<std::size_t>((total + chunk - 1) / chunk);
   for (int first = 0; first < total; first += chunk) {
     const int count = std::min(chunk, total - first);
@@ -49,12 +50,7 @@ void SimPool::evaluate(proto::EvaluateGeneration&& request, runtime::Context& ct
     // Each job captures what it reads by value (the model is shared and immutable).
     ctx.submit([model = config_.model, genomes = std::move(genomes), seeds = std::move(seeds),
                 first = static_cast<std::uint32_t>(first), count] {
-      std::vector<sim::EvaluationResult> results(static_cast<std::size_t>(count));
-      if (count == 1) {
-        results[0] = sim::evaluate_genome(*model, genomes[0], seeds[0]);
-      } else {
-        sim::evaluate_batch(*model, genomes.data(), seeds.data(), count, results.data());
-      }
+      const auto results = sim::evaluate_batch(*model, genomes, seeds);
       proto::GenerationEvaluated part;
       for (int l = 0; l < count; ++l) {
         const auto& r = results[static_cast<std::size_t>(l)];

@@ -1,6 +1,7 @@
 #pragma once
 // The robot's simulation worker pool: evaluates a generation's genomes on the runtime's worker
-// threads, one job per fixed chunk of genomes (the batched evaluator, sim/batch_evaluation.hpp),
+// threads, in jobs_per_generation equal chunks, each run by the batched evaluator
+// (sim/batch_evaluation.hpp),
 // and answers at the virtual instant the robot's own CPU would have finished them one after the
 // other (simulated steps / sim_rate).
 #include <memory>
@@ -18,13 +19,12 @@ struct SimPoolConfig {
   // Answer only once the generation's virtual cost has elapsed on the runtime's clock. Always so
   // under the virtual clock; under the real clock only to pace a desktop like the robot's board.
   bool pace_by_cost = true;
-  // Genomes per job, evaluated together by sim::evaluate_batch (results identical to the scalar
-  // evaluator). Chunks depend only on the request, so results do not depend on thread count or
-  // timing. 1 (default): sim::evaluate_genome, one job per genome. Measured with bench_evolve
-  // (30 generations, seeds 1..8): one genome per job ran 2.2 k evaluations/s at 1 thread and
-  // 4.1 k at 2; chunks of 8 in the batch ran 0.65-0.8 k and 1.2 k, because a batch runs until its
-  // longest lane ends and a GA's early evaluations mostly end at once in a collision.
-  int batch_lanes = 1;
+  // Jobs a generation is split into (equal chunks in request order), each evaluated by
+  // sim::evaluate_batch, whose results are the scalar evaluator's: no result depends on the
+  // split. One job per worker thread is fastest for a lone robot; measured with bench_evolve
+  // (population 10, 30 generations), evaluations/s: 1 job 5.5 k at 1 thread; 2 jobs 6.5 k at 2
+  // threads; one scalar job per genome 2.2 k and 3.8 k.
+  int jobs_per_generation = 1;
 };
 
 class SimPool : public runtime::Actor {

@@ -83,6 +83,7 @@ SwarmSummary run_swarm(const SwarmOptions& o) {
     rc.ga = ga;
     rc.generations = o.generations;
     rc.pace_by_cost = virtual_clock; // under the real clock the GA runs as fast as the host allows
+    rc.jobs_per_generation = o.jobs_per_generation;
     rc.bus = std::make_shared<hal::VirtualSpiBus>(ports[i]);
     rc.link = std::make_shared<hal::VirtualIrLink>(ports[i],
                                                    [&rt] { return runtime::to_seconds(rt.now()); });

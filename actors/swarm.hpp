@@ -18,6 +18,7 @@ struct SwarmOptions {
   std::uint32_t generations = 30;
   std::uint64_t seed = 1;
   unsigned threads = 0;
+  int jobs_per_generation = 1; // each robot's SimPoolConfig (no result depends on it)
   runtime::ClockKind clock = runtime::ClockKind::virtual_time;
   std::string out_dir;   // empty: record nothing
   std::uint32_t run = 0; // the `run` key of every row

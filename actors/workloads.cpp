@@ -7,9 +7,9 @@
 
 namespace adea::actors {
 
-std::vector<EvaluationTask> ga_mix_workload(const proto::Config& config, std::uint32_t runs,
-                                            std::uint32_t generations) {
-  std::vector<EvaluationTask> tasks;
+std::vector<std::vector<EvaluationTask>>
+ga_mix_generations(const proto::Config& config, std::uint32_t runs, std::uint32_t generations) {
+  std::vector<std::vector<EvaluationTask>> out;
   for (std::uint32_t run = 1; run <= runs; ++run) {
     EvolutionOptions o;
     o.config = config;
@@ -17,13 +17,14 @@ std::vector<EvaluationTask> ga_mix_workload(const proto::Config& config, std::ui
     o.generations = generations;
     for (const auto& g : run_evolution(o).generations) {
       const auto n = static_cast<std::uint32_t>(g.genomes_size());
+      auto& tasks = out.emplace_back();
       for (std::uint32_t i = 0; i < n; ++i) {
         tasks.push_back({from_msg(g.genomes(static_cast<int>(i))),
                          sim::evaluation_seed(run, o.robot, g.generation(), n, i)});
       }
     }
   }
-  return tasks;
+  return out;
 }
 
 } // namespace adea::actors

@@ -11,9 +11,10 @@ namespace adea::actors {
 
 using sim::EvaluationTask;
 
-// Every evaluation a real `adea evolve` run makes (seeds 1..runs, `generations` each): the GA's
-// mix of early collisions and full-length evaluations.
-std::vector<EvaluationTask> ga_mix_workload(const proto::Config& config, std::uint32_t runs,
-                                            std::uint32_t generations);
+// Every evaluation real `adea evolve` runs make (seeds 1..runs, `generations` each): the GA's mix
+// of early collisions and full-length evaluations, one list per generation (runs one after
+// another), as the GA hands them to its simulation pool.
+std::vector<std::vector<EvaluationTask>>
+ga_mix_generations(const proto::Config& config, std::uint32_t runs, std::uint32_t generations);
 
 } // namespace adea::actors

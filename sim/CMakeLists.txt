@@ -11,11 +11,12 @@ adea_add_library(adea_sim
   workloads.cpp
   world_physics.cpp)
 target_link_libraries(adea_sim PUBLIC adea_proto)
-# The batched evaluator's lane loops must vectorise: std::sqrt only does so without errno (which
-# nothing reads; the square roots are the same), GCC 12's cost model leaves its mask loops scalar,
-# and 512-bit vectors hold a 16-lane batch in one register. None of these changes a result.
+# The batched evaluator is written in GCC vector types (sim/lanes.hpp). On a host without AVX its
+# square roots are lane loops, which vectorise only without errno (nothing reads it; the square
+# roots are the same). Its vector types never cross the file's boundary, so GCC's note that
+# passing them changes the ABI on such a host (-Wpsabi) does not apply.
 set_source_files_properties(batch_evaluation.cpp PROPERTIES COMPILE_OPTIONS
-                            "-fno-math-errno;-fvect-cost-model=unlimited;-mprefer-vector-width=512")
+                            "-fno-math-errno;-Wno-psabi")
 # GCC 12's straight-line (SLP) vectoriser turns the complex-multiply shape of a 2-D rotation into
 # vfmaddsub in spite of -ffp-contract=off, so the sensor geometry's rounding would depend on the
 # instruction set (found: sensor_geometry.cpp, sense_distances). Without SLP there no multiply-add

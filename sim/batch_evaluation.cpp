@@ -6,20 +6,25 @@
 #include <stdexcept>
 #include <vector>
 
+#include "sim/lanes.hpp"
 #include "sim/sensor_geometry.hpp"
 
-// How this stays bit-identical to evaluate_genome(): every lane loop below is the scalar code of
-// sensor_geometry.cpp, evaluation.cpp, controller.hpp, fitness.hpp and kinematics.cpp with the
-// same float expressions in the same order (the build has -ffp-contract=off, so no FMA, save the
-// one place GCC 12 fuses anyway: see scalar_fuses_view_rotations(); sqrt and division are
-// correctly rounded IEEE operations in both). Where the scalar code branches or
-// culls (skips work whose answer it knows), the lanes compute every candidate and select the one
-// the scalar branch would have taken, so the value is the same bits whatever the other
-// candidates hold (NaN and inf included). The one scalar path not copied is advance_pose()'s
-// std::cos/std::sin for turn angles >= 0.25 rad: lanes that take it are redone by advance_pose()
-// itself. The file is compiled with -fno-math-errno (sim/CMakeLists.txt) so that std::sqrt
-// vectorises (errno is never read here, and the results do not change), with the cost model off
-// (GCC 12 judges the mask loops unprofitable and leaves them scalar) and 512-bit vectors.
+// How this stays bit-identical to evaluate_genome(): every lane expression below is the scalar
+// code of sensor_geometry.cpp, evaluation.cpp, controller.hpp, fitness.hpp and kinematics.cpp
+// with the same float operations in the same order (sim/lanes.hpp: element-wise IEEE operations,
+// nothing contracted). Where the scalar code branches or culls (skips work whose answer it
+// knows), the lanes compute every candidate and select the one the scalar branch would have
+// taken, so a lane's value is the same bits whatever the other candidates hold (NaN and inf
+// included). Work is skipped only for the whole batch, when no lane needs it (no lane has a wall
+// or a body in a sensor's reach, no lane sees anything to look up in the table): the selects
+// would then have kept the default in every lane. The one scalar path not copied is
+// advance_pose()'s std::cos/std::sin for turn angles >= 0.25 rad: lanes that take it are redone by
+// advance_pose() itself.
+//
+// A lane whose evaluation ends (a collision, or the full length) hands in its result and takes
+// the next genome of the queue, so a batch is not held up by its longest lane. Which lane
+// evaluates which genome changes nothing in the result, which depends only on the genome, the
+// seed and the model.
 
 namespace adea::sim {
 
@@ -74,435 +79,437 @@ struct Constants {
   std::vector<float> table_d, table_raw, table_slope;
 };
 
-// wall_distance() with its branches as selects, innermost branch first.
-inline float wall_distance_lane(const Constants& c, float ox, float oy, float ax, float ay,
-                                float lx, float ly, float rx, float ry) {
-  const float r2 = ox * ox + oy * oy;
-  const float r = std::sqrt(r2);
-  const float inv = 1.0f / r;
-  const float outx = inv * ox;
-  const float outy = inv * oy;
-  // clamp_into_view(fov, outward, 1.0f, inside): 1.0f * cos_half is cos_half exactly.
-  const bool inside = outx * ax + outy * ay >= c.cos_half;
-  const bool to_left = ax * outy - ay * outx >= 0.0f;
-  const bool off_centre = r > 0.0f;
-  const float dx = off_centre ? (to_left ? lx : rx) : ax;
-  const float dy = off_centre ? (to_left ? ly : ry) : ay;
-  const float b = ox * dx + oy * dy;
-  const float t = -b + std::sqrt(b * b - (r2 - c.arena_radius2));
-  float out = t <= c.range ? t : kInf;
-  const float d = c.arena_radius - r;
-  out = off_centre & inside ? (d <= c.range ? d : kInf) : out;
-  out = r >= c.arena_radius ? 0.0f : out;
-  out = (c.inner > 0.0f) & (r2 < c.inner2) ? kInf : out;
-  return out;
-}
+template <int K> struct Kernel {
+  using F = typename lanes::Of<K>::f;
+  using I = typename lanes::Of<K>::i;
+  using U = typename lanes::Of<K>::u;
 
-// body_distance() with its branches as selects, innermost branch first.
-inline float body_distance_lane(const Constants& c, float ox, float oy, float ax, float ay,
-                                float lx, float ly, float rx, float ry, float cx, float cy) {
-  const float tox = cx - ox;
-  const float toy = cy - oy;
-  const float d2 = tox * tox + toy * toy;
-  const float d = std::sqrt(d2);
-  const bool inside = tox * ax + toy * ay >= d * c.cos_half;
-  const bool to_left = ax * toy - ay * tox >= 0.0f;
-  const float ex = to_left ? lx : rx;
-  const float ey = to_left ? ly : ry;
-  const float gap = d - c.body_radius;
-  const float along = tox * ex + toy * ey;
-  const float off2 = d2 - along * along;
-  const float t = along - std::sqrt(c.body_radius2 - off2);
-  float out = t <= c.range ? t : kInf;
-  out = off2 > c.body_radius2 ? kInf : out;
-  out = along <= 0.0f ? kInf : out;
-  out = inside ? (gap <= c.range ? gap : kInf) : out;
-  out = d <= c.body_radius ? 0.0f : out;
-  out = d2 > c.body_range_reach2 ? kInf : out;
-  return out;
-}
+  static F f(float x) { return lanes::splat<F>(x); }
+  static I mask(bool b) { return lanes::splat<I>(b ? -1 : 0); }
+  static F sqrt(F v) { return lanes::sqrt<K>(v); }
+  static bool any(I m) { return lanes::any<K>(m); }
+  static F abs(F v) { return lanes::abs<K>(v); }
+  static F clamp_unit(F v) { return v < f(-1.0f) ? f(-1.0f) : (v > f(1.0f) ? f(1.0f) : v); }
 
-// Everything one batch of K lanes carries, structure of arrays: [robot][lane] or [lane].
-// Masks are int32 so that they share the floats' vector layout.
-template <int K> struct Lanes {
-  alignas(64) float px[kMaxClones][K];
-  alignas(64) float py[kMaxClones][K];
-  alignas(64) float hx[kMaxClones][K];
-  alignas(64) float hy[kMaxClones][K];
-  alignas(64) float w[kGenomeLength][K];
-  alignas(64) std::uint64_t s0[K];
-  alignas(64) std::uint64_t s1[K];
-  alignas(64) std::uint64_t s2[K];
-  alignas(64) std::uint64_t s3[K];
-  alignas(64) float sum_v[kMaxClones][K];
-  alignas(64) float sum_dv[kMaxClones][K];
-  alignas(64) float sum_p[kMaxClones][K];
-  alignas(64) float sum_prod[kMaxClones][K];
-  alignas(64) std::int32_t active[K];
-  alignas(64) std::int32_t steps_run[K];
-  alignas(64) std::int32_t cause[K];
-  alignas(64) std::int32_t robot_a[K];
-  alignas(64) std::int32_t robot_b[K];
+  // A sensor's field of view, placed on the body, in every lane.
+  struct View {
+    F ox, oy, ax, ay, lx, ly, rx, ry;
+  };
 
-  // Scratch of one step.
-  alignas(64) float left[kMaxClones][K];
-  alignas(64) float right[kMaxClones][K];
-  alignas(64) float dist[kInputs][K];
-  alignas(64) float u[kInputs][K];
-  alignas(64) std::int32_t near_wall[K];
-  alignas(64) std::int32_t near[kMaxClones][K];
-  alignas(64) std::int32_t body_in[K];
-  alignas(64) float ox[K];
-  alignas(64) float oy[K];
-  alignas(64) float ax[K];
-  alignas(64) float ay[K];
-  alignas(64) float lx[K];
-  alignas(64) float ly[K];
-  alignas(64) float rx[K];
-  alignas(64) float ry[K];
-  alignas(64) float seg_d[K];
-  alignas(64) float seg_raw[K];
-  alignas(64) float seg_slope[K];
-  alignas(64) float old_px[K];
-  alignas(64) float old_py[K];
-  alignas(64) float old_hx[K];
-  alignas(64) float old_hy[K];
-  alignas(64) std::int32_t big_turn[K];
+  // wall_distance() with its branches as selects, innermost branch first.
+  static F wall_distance(const Constants& c, const View& v) {
+    const F r2 = v.ox * v.ox + v.oy * v.oy;
+    const F r = sqrt(r2);
+    const F inv = f(1.0f) / r;
+    const F outx = inv * v.ox;
+    const F outy = inv * v.oy;
+    // clamp_into_view(fov, outward, 1.0f, inside): 1.0f * cos_half is cos_half exactly.
+    const I inside = outx * v.ax + outy * v.ay >= f(c.cos_half);
+    const I to_left = v.ax * outy - v.ay * outx >= f(0.0f);
+    const I off_centre = r > f(0.0f);
+    const F dx = off_centre ? (to_left ? v.lx : v.rx) : v.ax;
+    const F dy = off_centre ? (to_left ? v.ly : v.ry) : v.ay;
+    const F b = v.ox * dx + v.oy * dy;
+    const F t = -b + sqrt(b * b - (r2 - f(c.arena_radius2)));
+    F out = t <= f(c.range) ? t : f(kInf);
+    const F d = f(c.arena_radius) - r;
+    out = off_centre & inside ? (d <= f(c.range) ? d : f(kInf)) : out;
+    out = r >= f(c.arena_radius) ? f(0.0f) : out;
+    out = mask(c.inner > 0.0f) & (r2 < f(c.inner2)) ? f(kInf) : out;
+    return out;
+  }
+
+  // body_distance() with its branches as selects, innermost branch first.
+  static F body_distance(const Constants& c, const View& v, F cx, F cy) {
+    const F tox = cx - v.ox;
+    const F toy = cy - v.oy;
+    const F d2 = tox * tox + toy * toy;
+    const F d = sqrt(d2);
+    const I inside = tox * v.ax + toy * v.ay >= d * f(c.cos_half);
+    const I to_left = v.ax * toy - v.ay * tox >= f(0.0f);
+    const F ex = to_left ? v.lx : v.rx;
+    const F ey = to_left ? v.ly : v.ry;
+    const F gap = d - f(c.body_radius);
+    const F along = tox * ex + toy * ey;
+    const F off2 = d2 - along * along;
+    const F t = along - sqrt(f(c.body_radius2) - off2);
+    F out = t <= f(c.range) ? t : f(kInf);
+    out = off2 > f(c.body_radius2) ? f(kInf) : out;
+    out = along <= f(0.0f) ? f(kInf) : out;
+    out = inside ? (gap <= f(c.range) ? gap : f(kInf)) : out;
+    out = d <= f(c.body_radius) ? f(0.0f) : out;
+    out = d2 > f(c.body_range_reach2) ? f(kInf) : out;
+    return out;
+  }
+
+  // Everything a batch carries, by robot where it is per robot.
+  struct State {
+    F px[kMaxClones], py[kMaxClones], hx[kMaxClones], hy[kMaxClones];
+    F w[kGenomeLength];
+    U s0, s1, s2, s3;
+    F sum_v[kMaxClones], sum_dv[kMaxClones], sum_p[kMaxClones], sum_prod[kMaxClones];
+    F left[kMaxClones], right[kMaxClones];
+    I active, steps_run, cause, robot_a, robot_b;
+    int task[K];
+  };
+
+  // sense_distances() for body `i` in every lane. Ended lanes see nothing.
+  static void sense(const Model& model, const Constants& c, const State& S, int i, F dist[]) {
+    const F x = S.px[i];
+    const F y = S.py[i];
+    const I near_wall = S.active & (mask(c.wall_free <= 0.0f) | (x * x + y * y >= f(c.wall_free2)));
+    I near[kMaxClones];
+    I any_near = near_wall;
+    for (int j = 0; j < c.n; ++j) {
+      const F dx = S.px[j] - x;
+      const F dy = S.py[j] - y;
+      near[j] = j == i ? mask(false) : S.active & (dx * dx + dy * dy <= f(c.body_reach2));
+      any_near |= near[j];
+    }
+    for (int k = 0; k < kInputs; ++k) {
+      dist[k] = f(kInf);
+    }
+    if (!any(any_near)) {
+      return; // the common case: nothing within any sensor's reach, in any lane
+    }
+    const I inner_nonpositive = mask(c.inner <= 0.0f);
+    const F hx = S.hx[i];
+    const F hy = S.hy[i];
+    for (int k = 0; k < kInputs; ++k) {
+      const SensorGeometry& s = model.sensors[k];
+      View v;
+      v.ox = x + (hx * s.position_mm.x - hy * s.position_mm.y);
+      v.oy = y + (hy * s.position_mm.x + hx * s.position_mm.y);
+      const I wall_in_reach =
+          near_wall & (inner_nonpositive | (v.ox * v.ox + v.oy * v.oy >= f(c.inner2)));
+      I body_in = mask(false);
+      for (int j = 0; j < c.n; ++j) {
+        const F dx = S.px[j] - v.ox;
+        const F dy = S.py[j] - v.oy;
+        body_in |= near[j] & (dx * dx + dy * dy <= f(c.body_range_reach2));
+      }
+      if (!any(wall_in_reach | body_in)) {
+        continue;
+      }
+      v.ax = hx * s.axis.x - hy * s.axis.y;
+      v.ay = hy * s.axis.x + hx * s.axis.y;
+      v.lx = hx * s.left_edge.x - hy * s.left_edge.y;
+      v.ly = hy * s.left_edge.x + hx * s.left_edge.y;
+      v.rx = hx * s.right_edge.x - hy * s.right_edge.y;
+      v.ry = hy * s.right_edge.x + hx * s.right_edge.y;
+      F best = f(kInf);
+      if (any(wall_in_reach)) {
+        best = wall_in_reach ? wall_distance(c, v) : best;
+      }
+      // The scalar loop visits the near bodies in index order, keeping the first smallest.
+      for (int j = 0; j < c.n; ++j) {
+        const I counted = near[j] & body_in;
+        if (any(counted)) {
+          const F d = body_distance(c, v, S.px[j], S.py[j]);
+          best = counted & (d < best) ? d : best;
+        }
+      }
+      dist[k] = best;
+    }
+  }
+
+  // One Rng::next_u64() (xoshiro256+) in every lane.
+  static U next_u64(State& S) {
+    const U x = S.s0 + S.s3;
+    const U t = S.s1 << 17;
+    S.s2 ^= S.s0;
+    S.s3 ^= S.s1;
+    S.s1 ^= S.s2;
+    S.s0 ^= S.s3;
+    S.s2 ^= t;
+    S.s3 = (S.s3 << 45) | (S.s3 >> 19);
+    return x;
+  }
+
+  // Rng::uniform01_pair(): both values are below 2^24, so going through int32 gives the same
+  // float as the scalar conversion from uint64.
+  static void uniform01_pair(State& S, F& a, F& b) {
+    const U x = next_u64(S);
+    a = __builtin_convertvector(__builtin_convertvector(x >> 40, I), F) * f(1.0f / 16777216.0f);
+    b = __builtin_convertvector(__builtin_convertvector((x >> 16) & 0xffffffu, I), F) *
+        f(1.0f / 16777216.0f);
+  }
+
+  // SensorTable::raw_at(): its segment is the last p with table_d[p] <= d (distances strictly
+  // increase), found as a scan of selects.
+  static F raw_at(const Constants& c, F d) {
+    const std::size_t points = c.table_d.size();
+    F seg_d = f(c.table_d[0]);
+    F seg_raw = f(c.table_raw[0]);
+    F seg_slope = f(c.table_slope[0]);
+    for (std::size_t p = 1; p + 1 < points; ++p) {
+      const I past = f(c.table_d[p]) <= d;
+      seg_d = past ? f(c.table_d[p]) : seg_d;
+      seg_raw = past ? f(c.table_raw[p]) : seg_raw;
+      seg_slope = past ? f(c.table_slope[p]) : seg_slope;
+    }
+    F raw = seg_raw + seg_slope * (d - seg_d);
+    raw = d <= f(c.table_d[0]) ? f(c.table_raw[0]) : raw;
+    return d < f(c.range) ? raw : f(0.0f);
+  }
+
+  // sensor_activation() of each distance, in place.
+  static void activate(const Constants& c, State& S, F dist[]) {
+    F u[kInputs];
+    for (int k = 0; k < kInputs; k += 2) {
+      uniform01_pair(S, u[k], u[k + 1]);
+    }
+    for (int k = 0; k < kInputs; ++k) {
+      const I seen = dist[k] < f(c.range);
+      F raw = any(seen) ? raw_at(c, dist[k]) : f(0.0f);
+      raw += f(c.noise_raw) * (f(2.0f) * u[k] - f(1.0f));
+      // std::clamp(raw, 0, full_scale): lo if v < lo, else hi if hi < v, else v.
+      raw = raw < f(0.0f) ? f(0.0f) : (f(c.full_scale_raw) < raw ? f(c.full_scale_raw) : raw);
+      dist[k] = raw * f(c.per_raw);
+    }
+  }
+
+  // run_controller() and FitnessAccumulator::add_step() of body `i`; ended lanes keep their sums.
+  static void control(const Constants& c, State& S, int i, const F a[]) {
+    F most = f(0.0f);
+    for (int k = 0; k < kInputs; ++k) {
+      most = most < a[k] ? a[k] : most; // std::max(most, a)
+    }
+    const F h1 = S.w[0] * a[0] + S.w[1] * a[1] + S.w[2] * a[2];
+    const F h2 = S.w[3] * a[3] + S.w[4] * a[4] + S.w[5] * a[5];
+    const F left = clamp_unit(S.w[6] * h1 + S.w[7] * h2 + f(c.bias));
+    const F right = clamp_unit(S.w[8] * h1 + S.w[9] * h2 + f(c.bias));
+    S.left[i] = left;
+    S.right[i] = right;
+    const F v = f(0.5f) * (abs(left) + abs(right));
+    const F dv = f(0.5f) * abs(left - right);
+    const I on = S.active;
+    S.sum_v[i] = on ? S.sum_v[i] + v : S.sum_v[i];
+    S.sum_dv[i] = on ? S.sum_dv[i] + dv : S.sum_dv[i];
+    S.sum_p[i] = on ? S.sum_p[i] + most : S.sum_p[i];
+    if (c.per_step_products) {
+      // utility_of(step)
+      const F prod = v * (f(1.0f) - sqrt(dv)) * (f(1.0f) - most);
+      S.sum_prod[i] = on ? S.sum_prod[i] + prod : S.sum_prod[i];
+    }
+  }
+
+  // advance_pose() of body `i` in every active lane.
+  static void advance(const Model& model, const Constants& c, State& S, int i) {
+    const F left_mm_s = S.left[i] * f(c.max_speed);
+    const F right_mm_s = S.right[i] * f(c.max_speed);
+    const F forward = f(0.5f) * (left_mm_s + right_mm_s) * f(c.step_s);
+    const F phi = (right_mm_s - left_mm_s) / f(c.axle) * f(c.step_s);
+    const F p2 = phi * phi;
+    const F cos_phi =
+        f(1.0f) -
+        p2 * (f(1.0f / 2) - p2 * (f(1.0f / 24) - p2 * (f(1.0f / 720) - p2 * f(1.0f / 40320))));
+    const F sinc = f(1.0f) - p2 * (f(1.0f / 6) - p2 * (f(1.0f / 120) - p2 * f(1.0f / 5040)));
+    const F sin_phi = phi * sinc;
+    const F versinc =
+        phi * (f(1.0f / 2) - p2 * (f(1.0f / 24) - p2 * (f(1.0f / 720) - p2 * f(1.0f / 40320))));
+    const F hx = S.hx[i];
+    const F hy = S.hy[i];
+    const F locx = forward * sinc;
+    const F locy = forward * versinc;
+    const F nx = S.px[i] + (hx * locx - hy * locy);
+    const F ny = S.py[i] + (hy * locx + hx * locy);
+    const F gx = hx * cos_phi - hy * sin_phi;
+    const F gy = hy * cos_phi + hx * sin_phi;
+    const F k = f(1.5f) - f(0.5f) * (gx * gx + gy * gy);
+    const I on = S.active;
+    const I big = on & ~(abs(phi) < f(kSeriesLimit));
+    const F old_px = S.px[i];
+    const F old_py = S.py[i];
+    S.px[i] = on ? nx : S.px[i];
+    S.py[i] = on ? ny : S.py[i];
+    S.hx[i] = on ? k * gx : hx;
+    S.hy[i] = on ? k * gy : hy;
+    if (!any(big)) {
+      return;
+    }
+    // Turns the series does not cover (never with the e-puck's figures): the scalar code itself.
+    for (int l = 0; l < K; ++l) {
+      if (big[l] != 0) {
+        Pose pose{{old_px[l], old_py[l]}, {hx[l], hy[l]}};
+        advance_pose(pose, S.left[i][l] * model.max_wheel_speed_mm_s,
+                     S.right[i][l] * model.max_wheel_speed_mm_s, model.axle_mm, model.step_s);
+        S.px[i][l] = pose.position_mm.x;
+        S.py[i][l] = pose.position_mm.y;
+        S.hx[i][l] = pose.heading.x;
+        S.hy[i][l] = pose.heading.y;
+      }
+    }
+  }
+
+  // find_collision() in every active lane, which then ends if it collided or has run the full
+  // length; the cause and robots are recorded only for lanes that collided now.
+  static void collide(const Constants& c, State& S) {
+    // An ended lane counts as already decided, so it records nothing more.
+    I decided = ~S.active;
+    // The scalar search stops at the first hit: walls in body order, then pairs in (i, j) order.
+    for (int i = 0; i < c.n; ++i) {
+      const I hit = ~decided & (S.px[i] * S.px[i] + S.py[i] * S.py[i] > f(c.collide_wall2));
+      S.cause = hit ? lanes::splat<I>(static_cast<std::int32_t>(AbortCause::wall)) : S.cause;
+      S.robot_a = hit ? lanes::splat<I>(i) : S.robot_a;
+      decided |= hit;
+    }
+    for (int i = 0; i < c.n; ++i) {
+      for (int j = i + 1; j < c.n; ++j) {
+        const F dx = S.px[i] - S.px[j];
+        const F dy = S.py[i] - S.py[j];
+        const I hit = ~decided & (dx * dx + dy * dy < f(c.collide_gap2));
+        S.cause = hit ? lanes::splat<I>(static_cast<std::int32_t>(AbortCause::robot)) : S.cause;
+        S.robot_a = hit ? lanes::splat<I>(i) : S.robot_a;
+        S.robot_b = hit ? lanes::splat<I>(j) : S.robot_b;
+        decided |= hit;
+      }
+    }
+    S.steps_run = S.active ? S.steps_run + 1 : S.steps_run;
+    const I full_length = S.steps_run >= lanes::splat<I>(static_cast<std::int32_t>(c.steps));
+    S.active &= ~decided & ~full_length;
+  }
 };
 
-// sense_distances() for body `i` in every lane, into L.dist.
-template <int K> void sense(const Model& model, const Constants& c, Lanes<K>& L, int i) {
-  const bool wall_always_near = c.wall_free <= 0.0f;
-  const bool inner_nonpositive = c.inner <= 0.0f;
-  for (int l = 0; l < K; ++l) {
-    const float x = L.px[i][l];
-    const float y = L.py[i][l];
-    L.near_wall[l] = wall_always_near | (x * x + y * y >= c.wall_free2);
-  }
-  for (int j = 0; j < c.n; ++j) {
-    if (j == i) {
-      continue;
-    }
+// A genome's start: its clones placed by the scalar code (rejection sampling draws a varying
+// number of random numbers, which lockstep cannot do), and the random stream after placing them.
+struct Start {
+  Pose poses[kMaxClones];
+  std::array<std::uint64_t, 4> rng;
+};
+
+template <int K> class Batch {
+  using Kn = Kernel<K>;
+  using I = typename Kn::I;
+
+public:
+  Batch(const Model& model, const Genome* genomes, std::span<const Start> starts,
+        EvaluationResult* out)
+      : model_(model), c_(model), genomes_(genomes), starts_(starts), out_(out),
+        state_(std::make_unique<typename Kn::State>()) {}
+
+  void run() {
+    auto& S = *state_;
+    S.active = Kn::mask(false);
     for (int l = 0; l < K; ++l) {
-      const float dx = L.px[j][l] - L.px[i][l];
-      const float dy = L.py[j][l] - L.py[i][l];
-      L.near[j][l] = dx * dx + dy * dy <= c.body_reach2;
-    }
-  }
-  for (int k = 0; k < kInputs; ++k) {
-    // Locals, so that the loop does not reload them through a pointer that might alias L.
-    const SensorGeometry s = model.sensors[k];
-    for (int l = 0; l < K; ++l) {
-      L.body_in[l] = 0;
-    }
-    for (int l = 0; l < K; ++l) {
-      const float hx = L.hx[i][l];
-      const float hy = L.hy[i][l];
-      const float ox = L.px[i][l] + (hx * s.position_mm.x - hy * s.position_mm.y);
-      const float oy = L.py[i][l] + (hy * s.position_mm.x + hx * s.position_mm.y);
-      const float ax = hx * s.axis.x - hy * s.axis.y;
-      const float ay = hy * s.axis.x + hx * s.axis.y;
-      const float lx = hx * s.left_edge.x - hy * s.left_edge.y;
-      const float ly = hy * s.left_edge.x + hx * s.left_edge.y;
-      const float rx = hx * s.right_edge.x - hy * s.right_edge.y;
-      const float ry = hy * s.right_edge.x + hx * s.right_edge.y;
-      const std::int32_t wall_in_reach =
-          L.near_wall[l] & (inner_nonpositive | (ox * ox + oy * oy >= c.inner2));
-      const float wall = wall_distance_lane(c, ox, oy, ax, ay, lx, ly, rx, ry);
-      L.dist[k][l] = wall_in_reach != 0 ? wall : kInf;
-      L.ox[l] = ox;
-      L.oy[l] = oy;
-      L.ax[l] = ax;
-      L.ay[l] = ay;
-      L.lx[l] = lx;
-      L.ly[l] = ly;
-      L.rx[l] = rx;
-      L.ry[l] = ry;
-    }
-    for (int j = 0; j < c.n; ++j) {
-      if (j == i) {
-        continue;
-      }
-      for (int l = 0; l < K; ++l) {
-        const float dx = L.px[j][l] - L.ox[l];
-        const float dy = L.py[j][l] - L.oy[l];
-        L.body_in[l] |= L.near[j][l] & (dx * dx + dy * dy <= c.body_range_reach2);
+      S.task[l] = -1;
+      if (next_ < starts_.size()) {
+        load(l);
       }
     }
-    // The scalar loop visits the near bodies in index order, keeping the first smallest.
-    for (int j = 0; j < c.n; ++j) {
-      if (j == i) {
-        continue;
+    typename Kn::F dist[kInputs];
+    while (Kn::any(S.active)) {
+      for (int i = 0; i < c_.n; ++i) {
+        Kn::sense(model_, c_, S, i, dist);
+        Kn::activate(c_, S, dist);
+        Kn::control(c_, S, i, dist);
       }
-      for (int l = 0; l < K; ++l) {
-        const float d = body_distance_lane(c, L.ox[l], L.oy[l], L.ax[l], L.ay[l], L.lx[l], L.ly[l],
-                                           L.rx[l], L.ry[l], L.px[j][l], L.py[j][l]);
-        const bool counted = (L.near[j][l] & L.body_in[l]) != 0;
-        L.dist[k][l] = counted & (d < L.dist[k][l]) ? d : L.dist[k][l];
+      const I was_active = S.active;
+      for (int i = 0; i < c_.n; ++i) {
+        Kn::advance(model_, c_, S, i);
+      }
+      Kn::collide(c_, S);
+      const I ended = was_active & ~S.active;
+      if (Kn::any(ended)) {
+        for (int l = 0; l < K; ++l) {
+          if (ended[l] != 0) {
+            finish(l);
+            if (next_ < starts_.size()) {
+              load(l);
+            }
+          }
+        }
       }
     }
   }
-}
 
-// Three Rng::uniform01_pair() draws per lane, into L.u, as the scalar loop draws them.
-template <int K> void draw_noise(Lanes<K>& L) {
-  for (int k = 0; k < kInputs; k += 2) {
-    for (int l = 0; l < K; ++l) {
-      // Rng::next_u64(), xoshiro256+.
-      const std::uint64_t x = L.s0[l] + L.s3[l];
-      const std::uint64_t t = L.s1[l] << 17;
-      L.s2[l] ^= L.s0[l];
-      L.s3[l] ^= L.s1[l];
-      L.s1[l] ^= L.s2[l];
-      L.s0[l] ^= L.s3[l];
-      L.s2[l] ^= t;
-      L.s3[l] = (L.s3[l] << 45) | (L.s3[l] >> 19);
-      // Both are below 2^24, so going through int32 gives the same float as from uint64.
-      L.u[k][l] = static_cast<float>(static_cast<std::int32_t>(x >> 40)) * (1.0f / 16777216.0f);
-      L.u[k + 1][l] = static_cast<float>(static_cast<std::int32_t>((x >> 16) & 0xffffffu)) *
-                      (1.0f / 16777216.0f);
+private:
+  // Puts the next genome of the queue into lane `l`.
+  void load(int l) {
+    auto& S = *state_;
+    const Start& start = starts_[next_];
+    for (int i = 0; i < c_.n; ++i) {
+      S.px[i][l] = start.poses[i].position_mm.x;
+      S.py[i][l] = start.poses[i].position_mm.y;
+      S.hx[i][l] = start.poses[i].heading.x;
+      S.hy[i][l] = start.poses[i].heading.y;
+      S.sum_v[i][l] = S.sum_dv[i][l] = S.sum_p[i][l] = S.sum_prod[i][l] = 0.0f;
     }
-  }
-}
-
-// sensor_activation() of each L.dist into L.dist (SensorTable::raw_at as a scan of selects).
-template <int K> void activate(const Constants& c, Lanes<K>& L) {
-  const std::size_t points = c.table_d.size();
-  for (int k = 0; k < kInputs; ++k) {
-    for (int l = 0; l < K; ++l) {
-      L.seg_d[l] = c.table_d[0];
-      L.seg_raw[l] = c.table_raw[0];
-      L.seg_slope[l] = c.table_slope[0];
-    }
-    // raw_at's segment: the last i with table_d[i] <= d (distances strictly increase).
-    for (std::size_t p = 1; p + 1 < points; ++p) {
-      const float pd = c.table_d[p];
-      const float praw = c.table_raw[p];
-      const float pslope = c.table_slope[p];
-      for (int l = 0; l < K; ++l) {
-        const bool past = pd <= L.dist[k][l];
-        L.seg_d[l] = past ? pd : L.seg_d[l];
-        L.seg_raw[l] = past ? praw : L.seg_raw[l];
-        L.seg_slope[l] = past ? pslope : L.seg_slope[l];
-      }
-    }
-    const float front_d = c.table_d[0];
-    const float front_raw = c.table_raw[0];
-    for (int l = 0; l < K; ++l) {
-      const float d = L.dist[k][l];
-      float raw = L.seg_raw[l] + L.seg_slope[l] * (d - L.seg_d[l]);
-      raw = d <= front_d ? front_raw : raw;
-      raw = !(d < c.range) ? 0.0f : raw;
-      raw += c.noise_raw * (2.0f * L.u[k][l] - 1.0f);
-      // std::clamp(raw, 0, full_scale): lo if v < lo, else hi if hi < v, else v.
-      raw = raw < 0.0f ? 0.0f : (c.full_scale_raw < raw ? c.full_scale_raw : raw);
-      L.dist[k][l] = raw * c.per_raw;
-    }
-  }
-}
-
-inline float clamp_unit_lane(float v) {
-  return v < -1.0f ? -1.0f : (v > 1.0f ? 1.0f : v);
-}
-
-// Controller and fitness of body `i` from the activations in L.dist.
-template <int K> void control(const Constants& c, Lanes<K>& L, int i) {
-  for (int l = 0; l < K; ++l) {
-    float most = 0.0f;
-    for (int k = 0; k < kInputs; ++k) {
-      const float a = L.dist[k][l];
-      most = most < a ? a : most; // std::max(most, a)
-    }
-    const float h1 = L.w[0][l] * L.dist[0][l] + L.w[1][l] * L.dist[1][l] + L.w[2][l] * L.dist[2][l];
-    const float h2 = L.w[3][l] * L.dist[3][l] + L.w[4][l] * L.dist[4][l] + L.w[5][l] * L.dist[5][l];
-    const float left = clamp_unit_lane(L.w[6][l] * h1 + L.w[7][l] * h2 + c.bias);
-    const float right = clamp_unit_lane(L.w[8][l] * h1 + L.w[9][l] * h2 + c.bias);
-    L.left[i][l] = left;
-    L.right[i][l] = right;
-    // FitnessAccumulator::add_step, masked: an ended lane's sums stay as they were.
-    const float v = 0.5f * (std::fabs(left) + std::fabs(right));
-    const float dv = 0.5f * std::fabs(left - right);
-    const bool on = L.active[l] != 0;
-    L.sum_v[i][l] = on ? L.sum_v[i][l] + v : L.sum_v[i][l];
-    L.sum_dv[i][l] = on ? L.sum_dv[i][l] + dv : L.sum_dv[i][l];
-    L.sum_p[i][l] = on ? L.sum_p[i][l] + most : L.sum_p[i][l];
-    L.dist[0][l] = v; // kept for the per-step product below
-    L.dist[1][l] = dv;
-    L.dist[2][l] = most;
-  }
-  if (c.per_step_products) {
-    for (int l = 0; l < K; ++l) {
-      // utility_of(step)
-      const float prod = L.dist[0][l] * (1.0f - std::sqrt(L.dist[1][l])) * (1.0f - L.dist[2][l]);
-      L.sum_prod[i][l] = L.active[l] != 0 ? L.sum_prod[i][l] + prod : L.sum_prod[i][l];
-    }
-  }
-}
-
-// advance_pose() of body `i` in every active lane.
-template <int K> void advance(const Model& model, const Constants& c, Lanes<K>& L, int i) {
-  std::int32_t any_big = 0;
-  for (int l = 0; l < K; ++l) {
-    const float left_mm_s = L.left[i][l] * c.max_speed;
-    const float right_mm_s = L.right[i][l] * c.max_speed;
-    const float forward = 0.5f * (left_mm_s + right_mm_s) * c.step_s;
-    const float phi = (right_mm_s - left_mm_s) / c.axle * c.step_s;
-    const float p2 = phi * phi;
-    const float cos_phi =
-        1.0f - p2 * (1.0f / 2 - p2 * (1.0f / 24 - p2 * (1.0f / 720 - p2 * (1.0f / 40320))));
-    const float sin_phi = phi * (1.0f - p2 * (1.0f / 6 - p2 * (1.0f / 120 - p2 * (1.0f / 5040))));
-    const float sinc = 1.0f - p2 * (1.0f / 6 - p2 * (1.0f / 120 - p2 * (1.0f / 5040)));
-    const float versinc =
-        phi * (1.0f / 2 - p2 * (1.0f / 24 - p2 * (1.0f / 720 - p2 * (1.0f / 40320))));
-    const float hx = L.hx[i][l];
-    const float hy = L.hy[i][l];
-    const float locx = forward * sinc;
-    const float locy = forward * versinc;
-    const float nx = L.px[i][l] + (hx * locx - hy * locy);
-    const float ny = L.py[i][l] + (hy * locx + hx * locy);
-    const float gx = hx * cos_phi - hy * sin_phi;
-    const float gy = hy * cos_phi + hx * sin_phi;
-    const float k = 1.5f - 0.5f * (gx * gx + gy * gy);
-    const bool on = L.active[l] != 0;
-    const std::int32_t big = on & !(std::fabs(phi) < kSeriesLimit);
-    L.big_turn[l] = big;
-    any_big |= big;
-    L.old_px[l] = L.px[i][l];
-    L.old_py[l] = L.py[i][l];
-    L.old_hx[l] = hx;
-    L.old_hy[l] = hy;
-    L.px[i][l] = on ? nx : L.px[i][l];
-    L.py[i][l] = on ? ny : L.py[i][l];
-    L.hx[i][l] = on ? k * gx : hx;
-    L.hy[i][l] = on ? k * gy : hy;
-  }
-  if (any_big == 0) {
-    return;
-  }
-  // Turns the series does not cover (never with the e-puck's figures): the scalar code itself.
-  for (int l = 0; l < K; ++l) {
-    if (L.big_turn[l] != 0) {
-      Pose pose{{L.old_px[l], L.old_py[l]}, {L.old_hx[l], L.old_hy[l]}};
-      advance_pose(pose, L.left[i][l] * model.max_wheel_speed_mm_s,
-                   L.right[i][l] * model.max_wheel_speed_mm_s, model.axle_mm, model.step_s);
-      L.px[i][l] = pose.position_mm.x;
-      L.py[i][l] = pose.position_mm.y;
-      L.hx[i][l] = pose.heading.x;
-      L.hy[i][l] = pose.heading.y;
-    }
-  }
-}
-
-// find_collision() in every active lane; ends the lanes that collided, recording the cause and
-// robots only for them (an ended lane's frozen poses may still overlap). Returns whether any lane
-// is still running.
-template <int K> bool collide(const Constants& c, Lanes<K>& L, std::uint32_t step) {
-  // An ended lane counts as already decided, so it records nothing more.
-  std::int32_t decided[K];
-  for (int l = 0; l < K; ++l) {
-    decided[l] = L.active[l] == 0;
-  }
-  // The scalar search stops at the first hit: walls in body order, then pairs in (i, j) order.
-  for (int i = 0; i < c.n; ++i) {
-    for (int l = 0; l < K; ++l) {
-      const float x = L.px[i][l];
-      const float y = L.py[i][l];
-      const std::int32_t hit = (decided[l] == 0) & (x * x + y * y > c.collide_wall2);
-      L.cause[l] = hit ? static_cast<std::int32_t>(AbortCause::wall) : L.cause[l];
-      L.robot_a[l] = hit ? i : L.robot_a[l];
-      decided[l] |= hit;
-    }
-  }
-  for (int i = 0; i < c.n; ++i) {
-    for (int j = i + 1; j < c.n; ++j) {
-      for (int l = 0; l < K; ++l) {
-        const float dx = L.px[i][l] - L.px[j][l];
-        const float dy = L.py[i][l] - L.py[j][l];
-        const std::int32_t hit = (decided[l] == 0) & (dx * dx + dy * dy < c.collide_gap2);
-        L.cause[l] = hit ? static_cast<std::int32_t>(AbortCause::robot) : L.cause[l];
-        L.robot_a[l] = hit ? i : L.robot_a[l];
-        L.robot_b[l] = hit ? j : L.robot_b[l];
-        decided[l] |= hit;
-      }
-    }
-  }
-  std::int32_t any_active = 0;
-  for (int l = 0; l < K; ++l) {
-    const bool on = L.active[l] != 0;
-    L.steps_run[l] = on ? static_cast<std::int32_t>(step + 1) : L.steps_run[l];
-    L.active[l] = on & (decided[l] == 0);
-    any_active |= L.active[l];
-  }
-  return any_active != 0;
-}
-
-template <int K>
-void run_batch(const Model& model, const Genome* genomes, const std::uint64_t* seeds, int count,
-               EvaluationResult* out) {
-  const Constants c(model);
-  auto lanes = std::make_unique<Lanes<K>>();
-  Lanes<K>& L = *lanes;
-  // Start poses by the scalar code, lane by lane: rejection sampling draws a varying number of
-  // random numbers, which lockstep cannot do. Unused lanes copy lane 0 and never run.
-  for (int l = 0; l < K; ++l) {
-    const int src = l < count ? l : 0;
-    Rng rng(seeds[src]);
-    Pose poses[kMaxClones];
-    place_clones(model, rng, poses);
-    for (int i = 0; i < c.n; ++i) {
-      L.px[i][l] = poses[i].position_mm.x;
-      L.py[i][l] = poses[i].position_mm.y;
-      L.hx[i][l] = poses[i].heading.x;
-      L.hy[i][l] = poses[i].heading.y;
-      L.sum_v[i][l] = L.sum_dv[i][l] = L.sum_p[i][l] = L.sum_prod[i][l] = 0.0f;
-    }
-    const auto s = rng.state();
-    L.s0[l] = s[0];
-    L.s1[l] = s[1];
-    L.s2[l] = s[2];
-    L.s3[l] = s[3];
+    S.s0[l] = start.rng[0];
+    S.s1[l] = start.rng[1];
+    S.s2[l] = start.rng[2];
+    S.s3[l] = start.rng[3];
     for (int g = 0; g < kGenomeLength; ++g) {
-      L.w[g][l] = genomes[src][g];
+      S.w[g][l] = genomes_[next_][g];
     }
-    L.active[l] = l < count;
-    L.steps_run[l] = 0;
-    L.cause[l] = static_cast<std::int32_t>(AbortCause::none);
-    L.robot_a[l] = -1;
-    L.robot_b[l] = -1;
+    S.active[l] = -1;
+    S.steps_run[l] = 0;
+    S.cause[l] = static_cast<std::int32_t>(AbortCause::none);
+    S.robot_a[l] = -1;
+    S.robot_b[l] = -1;
+    S.task[l] = static_cast<int>(next_++);
   }
-  for (std::uint32_t step = 0; step < c.steps; ++step) {
-    for (int i = 0; i < c.n; ++i) {
-      sense<K>(model, c, L, i);
-      draw_noise(L);
-      activate(c, L);
-      control(c, L, i);
-    }
-    for (int i = 0; i < c.n; ++i) {
-      advance(model, c, L, i);
-    }
-    if (!collide(c, L, step)) {
-      break;
-    }
-  }
-  // FitnessAccumulator::averages() and utility(), and evaluate_genome()'s minimum.
-  const float k = 1.0f / static_cast<float>(c.steps);
-  for (int l = 0; l < count; ++l) {
-    EvaluationResult& r = out[l];
+
+  // FitnessAccumulator::averages() and utility(), and evaluate_genome()'s minimum, of lane `l`.
+  void finish(int l) {
+    const auto& S = *state_;
+    const float k = 1.0f / static_cast<float>(c_.steps);
+    EvaluationResult& r = out_[S.task[l]];
     r = EvaluationResult{};
-    r.steps_run = static_cast<std::uint32_t>(L.steps_run[l]);
-    r.cause = static_cast<AbortCause>(L.cause[l]);
+    r.steps_run = static_cast<std::uint32_t>(S.steps_run[l]);
+    r.cause = static_cast<AbortCause>(S.cause[l]);
     r.aborted = r.cause != AbortCause::none;
-    r.robot_a = L.robot_a[l];
-    r.robot_b = L.robot_b[l];
-    r.robots.resize(static_cast<std::size_t>(c.n));
+    r.robot_a = S.robot_a[l];
+    r.robot_b = S.robot_b[l];
+    r.robots.resize(static_cast<std::size_t>(c_.n));
     r.utility = 1.0f;
-    for (int i = 0; i < c.n; ++i) {
+    for (int i = 0; i < c_.n; ++i) {
       RobotOutcome& o = r.robots[static_cast<std::size_t>(i)];
-      o.terms = {L.sum_v[i][l] * k, L.sum_dv[i][l] * k, L.sum_p[i][l] * k};
-      o.utility = c.per_step_products ? L.sum_prod[i][l] / static_cast<float>(c.steps)
-                                      : utility_of(o.terms);
+      o.terms = {S.sum_v[i][l] * k, S.sum_dv[i][l] * k, S.sum_p[i][l] * k};
+      o.utility = c_.per_step_products ? S.sum_prod[i][l] / static_cast<float>(c_.steps)
+                                       : utility_of(o.terms);
       r.utility = std::min(r.utility, o.utility);
     }
+  }
+
+  const Model& model_;
+  const Constants c_;
+  const Genome* genomes_;
+  std::span<const Start> starts_;
+  EvaluationResult* out_;
+  std::unique_ptr<typename Kn::State> state_;
+  std::size_t next_ = 0;
+};
+
+void run(const Model& model, const Genome* genomes, const std::uint64_t* seeds, std::size_t count,
+         EvaluationResult* out) {
+  // Without AVX the vector types are split into 128-bit pieces or single floats, and the lanes
+  // ran 3 times slower than the scalar evaluator (a -DADEA_NATIVE=OFF x86-64 build, bench_sim);
+  // and one genome needs no lanes. The scalar evaluator gives the same results.
+#if defined(__AVX__)
+  const bool scalar = count == 1;
+#else
+  const bool scalar = true;
+#endif
+  if (scalar) {
+    for (std::size_t t = 0; t < count; ++t) {
+      out[t] = evaluate_genome(model, genomes[t], seeds[t]);
+    }
+    return;
+  }
+  // Every start first, so that place_clones' error comes before any lane runs.
+  std::vector<Start> starts(count);
+  for (std::size_t t = 0; t < count; ++t) {
+    Rng rng(seeds[t]);
+    place_clones(model, rng, starts[t].poses);
+    starts[t].rng = rng.state();
+  }
+  // The batch is as wide as the host's registers (8 lanes with AVX, 16 with AVX-512), or 8
+  // when there are no more genomes than that.
+  if (count <= 8 || lanes::kNativeLanes < kBatchLanes) {
+    Batch<8>(model, genomes, starts, out).run();
+  } else {
+    Batch<kBatchLanes>(model, genomes, starts, out).run();
   }
 }
 
@@ -513,11 +520,7 @@ void evaluate_batch(const Model& model, const Genome* genomes, const std::uint64
   if (count < 1 || count > kBatchLanes) {
     throw std::invalid_argument("evaluate_batch: count must lie in [1, kBatchLanes]");
   }
-  if (count <= 8) {
-    run_batch<8>(model, genomes, seeds, count, out);
-  } else {
-    run_batch<kBatchLanes>(model, genomes, seeds, count, out);
-  }
+  run(model, genomes, seeds, static_cast<std::size_t>(count), out);
 }
 
 std::vector<EvaluationResult> evaluate_batch(const Model& model, std::span<const Genome> genomes,
@@ -526,11 +529,7 @@ std::vector<EvaluationResult> evaluate_batch(const Model& model, std::span<const
     throw std::invalid_argument("evaluate_batch: genomes and seeds differ in number");
   }
   std::vector<EvaluationResult> results(genomes.size());
-  for (std::size_t first = 0; first < genomes.size(); first += kBatchLanes) {
-    const int count = static_cast<int>(std::min<std::size_t>(kBatchLanes, genomes.size() - first));
-    evaluate_batch(model, genomes.data() + first, seeds.data() + first, count,
-                   results.data() + first);
-  }
+  run(model, genomes.data(), seeds.data(), genomes.size(), results.data());
   return results;
 }
 

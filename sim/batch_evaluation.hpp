@@ -4,8 +4,9 @@
 // evaluate_genome(model, genome, seed) gives for its genome and seed, bit for bit: the lanes run
 // the scalar evaluator's float operations in the same order (no FMA: -ffp-contract=off), draw
 // the same random numbers from their own streams, and turn its branches and culling into
-// selects of the same values. Lanes whose evaluation has ended (a collision) are masked off;
-// the batch stops when none is left.
+// selects of the same values. A lane whose evaluation has ended (a collision, or the full
+// length) takes the next genome of the queue; the batch stops when the queue is empty and no lane
+// is left running. Which lane runs which genome changes no result.
 #include <cstdint>
 #include <span>
 #include <vector>
@@ -18,14 +19,24 @@ namespace adea::sim {
 // 8-lane kernel, so that a half-filled batch does not pay for 16 lanes.
 inline constexpr int kBatchLanes = 16;
 
+// A single genome, and every batch on a host without AVX (where the lanes are slower than the
+// scalar code), go through evaluate_genome() itself.
+//
 // Evaluates genomes[l] with seeds[l] for l < count, 1 <= count <= kBatchLanes, into out[l].
 // out[l] equals evaluate_genome(model, genomes[l], seeds[l]). Throws what evaluate_genome throws
 // (place_clones' std::runtime_error) before any lane is run.
 void evaluate_batch(const Model& model, const Genome* genomes, const std::uint64_t* seeds,
                     int count, EvaluationResult* out);
 
-// Any number of genomes (genomes.size() == seeds.size()), in batches of kBatchLanes.
+// Any number of genomes (genomes.size() == seeds.size()) through kBatchLanes lanes, each lane
+// taking the next genome as soon as its evaluation ends.
 std::vector<EvaluationResult> evaluate_batch(const Model& model, std::span<const Genome> genomes,
                                              std::span<const std::uint64_t> seeds);
+
+// Genomes per chunk when `total` genomes are cut into `parts` equal chunks in order (the last may
+// be shorter): how a generation is shared out between jobs or threads.
+inline int chunk_size(int total, int parts) {
+  return parts < 1 ? total : (total + parts - 1) / parts;
+}
 
 } // namespace adea::sim

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <atomic>
+#include <barrier>
 #include <chrono>
 #include <cstdio>
 #include <fstream>
@@ -17,6 +18,7 @@
 #include "apps/adea/commands.hpp"
 #include "apps/cli/config_loader.hpp"
 #include "apps/cli/json.hpp"
+#include "sim/batch_evaluation.hpp"
 #include "sim/evaluation.hpp"
 
 namespace adea::app {
@@ -33,17 +35,42 @@ double seconds_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
-// The bare embedded loop: no actors, `threads` plain threads taking tasks from a shared counter.
-Work bare_loop(const sim::Model& model, const std::vector<actors::EvaluationTask>& tasks,
-               unsigned threads) {
+// Tasks per chunk that a thread of the streamed bare loop takes at a time.
+constexpr std::size_t kStreamChunk = 64;
+
+std::uint64_t steps_of(const std::vector<sim::EvaluationResult>& results) {
+  std::uint64_t steps = 0;
+  for (const auto& r : results) {
+    steps += r.steps_run;
+  }
+  return steps;
+}
+
+// `tasks[first, first + count)` through the batched evaluator (sim/batch_evaluation.hpp).
+std::uint64_t evaluate_chunk(const sim::Model& model,
+                             const std::vector<actors::EvaluationTask>& tasks, std::size_t first,
+                             std::size_t count) {
+  std::vector<sim::Genome> genomes;
+  std::vector<std::uint64_t> seeds;
+  for (std::size_t i = first; i < first + count; ++i) {
+    genomes.push_back(tasks[i].genome);
+    seeds.push_back(tasks[i].seed);
+  }
+  return steps_of(sim::evaluate_batch(model, genomes, seeds));
+}
+
+// The bare embedded loop at its fastest, no actors: `threads` plain threads taking chunks of
+// kStreamChunk tasks from a shared counter, each chunk streamed through the batch's lanes.
+Work bare_stream(const sim::Model& model, const std::vector<actors::EvaluationTask>& tasks,
+                 unsigned threads) {
   std::atomic<std::size_t> next{0};
   std::atomic<std::uint64_t> steps{0};
   std::vector<std::thread> pool;
   for (unsigned t = 0; t < threads; ++t) {
     pool.emplace_back([&] {
       std::uint64_t mine = 0;
-      for (std::size_t i; (i = next.fetch_add(1)) < tasks.size();) {
-        mine += sim::evaluate_genome(model, tasks[i].genome, tasks[i].seed).steps_run;
+      for (std::size_t first; (first = next.fetch_add(kStreamChunk)) < tasks.size();) {
+        mine += evaluate_chunk(model, tasks, first, std::min(kStreamChunk, tasks.size() - first));
       }
       steps += mine;
     });
@@ -52,6 +79,40 @@ Work bare_loop(const sim::Model& model, const std::vector<actors::EvaluationTask
     t.join();
   }
   return {tasks.size(), steps.load(), 0.0};
+}
+
+// The bare loop doing exactly what adea evolve's simulation pool does, without actors: a GA run's
+// generations one after another, each cut into one equal chunk per thread (SimPool's
+// jobs_per_generation), the threads meeting at a barrier after every generation.
+Work bare_generations(const sim::Model& model,
+                      const std::vector<std::vector<actors::EvaluationTask>>& generations,
+                      unsigned threads) {
+  std::atomic<std::uint64_t> steps{0};
+  std::uint64_t evaluations = 0;
+  for (const auto& g : generations) {
+    evaluations += g.size();
+  }
+  std::barrier sync(static_cast<std::ptrdiff_t>(threads));
+  std::vector<std::thread> pool;
+  for (unsigned t = 0; t < threads; ++t) {
+    pool.emplace_back([&, t] {
+      std::uint64_t mine = 0;
+      for (const auto& g : generations) {
+        const auto chunk = static_cast<std::size_t>(
+            sim::chunk_size(static_cast<int>(g.size()), static_cast<int>(threads)));
+        const std::size_t first = t * chunk;
+        if (first < g.size()) {
+          mine += evaluate_chunk(model, g, first, std::min(chunk, g.size() - first));
+        }
+        sync.arrive_and_wait();
+      }
+      steps += mine;
+    });
+  }
+  for (auto& t : pool) {
+    t.join();
+  }
+  return {evaluations, steps.load(), 0.0};
 }
 
 struct Measured {
@@ -86,17 +147,22 @@ int run(const cli::ParsedOptions& options) {
   const std::uint32_t clones = model.clones;
 
   std::fprintf(stderr, "preparing workloads...\n");
-  const auto full = sim::full_length_workload(model, 64);
+  const auto full = sim::full_length_workload(model, 4 * kStreamChunk);
   constexpr std::uint32_t kEvolveRuns = 4, kGenerations = 30;
-  const auto mix = actors::ga_mix_workload(config, kEvolveRuns, kGenerations);
+  const auto generations = actors::ga_mix_generations(config, kEvolveRuns, kGenerations);
+  std::vector<actors::EvaluationTask> mix;
+  for (const auto& g : generations) {
+    mix.insert(mix.end(), g.begin(), g.end());
+  }
 
   struct Case {
     std::string name;
     std::function<Work(unsigned)> run;
   };
   const std::vector<Case> cases{
-      {"bare_full", [&](unsigned t) { return bare_loop(model, full, t); }},
-      {"bare_mix", [&](unsigned t) { return bare_loop(model, mix, t); }},
+      {"bare_full", [&](unsigned t) { return bare_stream(model, full, t); }},
+      {"bare_mix", [&](unsigned t) { return bare_generations(model, generations, t); }},
+      {"bare_mix_stream", [&](unsigned t) { return bare_stream(model, mix, t); }},
       {"evolve",
        [&](unsigned t) {
          Work w;
@@ -128,7 +194,7 @@ int run(const cli::ParsedOptions& options) {
   proto::BenchReport report;
   report.set_hardware_threads(all);
   const double budget = seconds / static_cast<double>(cases.size() * 2);
-  std::printf("%-10s %7s %16s %16s %9s %7s\n", "name", "threads", "evaluations/h", "robot-steps/s",
+  std::printf("%-15s %7s %16s %16s %9s %7s\n", "name", "threads", "evaluations/h", "robot-steps/s",
               "wall_s", "repeats");
   std::map<std::string, std::map<unsigned, double>> eph;
   for (const auto& c : cases) {
@@ -148,7 +214,7 @@ int run(const cli::ParsedOptions& options) {
         r->set_virtual_to_wall(m.work.virtual_s / m.median_wall_s);
       }
       eph[c.name][t] = r->evaluations_per_hour();
-      std::printf("%-10s %7u %16.0f %16.0f %9.3f %7u\n", c.name.c_str(), t,
+      std::printf("%-15s %7u %16.0f %16.0f %9.3f %7u\n", c.name.c_str(), t,
                   r->evaluations_per_hour(), r->robot_steps_per_s(), r->wall_s(), r->repeats());
       std::fflush(stdout);
       if (all == 1) {

@@ -161,6 +161,7 @@ int run(const cli::ParsedOptions& options, StopSignals& signals) {
   rc.ga = ga;
   rc.generations = generations;
   rc.pace_by_cost = paced;
+  rc.jobs_per_generation = static_cast<int>(rt.threads()); // the process's only robot
   rc.bus = hal.bus;
   rc.link = hal.link;
   rc.max_wheel_speed_steps_s = max_speed;

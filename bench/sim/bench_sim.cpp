@@ -25,7 +25,7 @@ void scalar(benchmark::State& state, const std::vector<EvaluationTask>& tasks) {
   state.SetItemsProcessed(robot_steps);
 }
 
-// kBatchLanes tasks per batch. Items are the robot-steps the lanes actually ran: a batch runs
+// kBatchLanes tasks per call. Items are the robot-steps the lanes actually ran: a batch runs
 // until its longest lane ends, and the masked-off lanes' time counts for nothing.
 void batched(benchmark::State& state, const std::vector<EvaluationTask>& tasks) {
   const auto model = adea::sim::default_model();
@@ -43,6 +43,25 @@ void batched(benchmark::State& state, const std::vector<EvaluationTask>& tasks) 
     }
     adea::sim::evaluate_batch(model, genomes.data(), seeds.data(), kLanes, results.data());
     for (const auto& r : results) {
+      benchmark::DoNotOptimize(r.utility);
+      robot_steps += static_cast<std::int64_t>(r.steps_run) * model.clones;
+    }
+  }
+  state.SetItemsProcessed(robot_steps);
+}
+
+// The whole task list through the lanes at once: a lane that ends takes the next task.
+void streamed(benchmark::State& state, const std::vector<EvaluationTask>& tasks) {
+  const auto model = adea::sim::default_model();
+  std::vector<adea::sim::Genome> genomes;
+  std::vector<std::uint64_t> seeds;
+  for (const auto& t : tasks) {
+    genomes.push_back(t.genome);
+    seeds.push_back(t.seed);
+  }
+  std::int64_t robot_steps = 0;
+  for (auto _ : state) {
+    for (const auto& r : adea::sim::evaluate_batch(model, genomes, seeds)) {
       benchmark::DoNotOptimize(r.utility);
       robot_steps += static_cast<std::int64_t>(r.steps_run) * model.clones;
     }
@@ -71,9 +90,13 @@ void BM_BatchFullEvaluation(benchmark::State& s) {
 void BM_BatchRandomGenomes(benchmark::State& s) {
   batched(s, random_tasks());
 }
+void BM_StreamRandomGenomes(benchmark::State& s) {
+  streamed(s, random_tasks());
+}
 BENCHMARK(BM_FullEvaluation)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_RandomGenomes)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_BatchFullEvaluation)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_BatchRandomGenomes)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_StreamRandomGenomes)->Unit(benchmark::kMicrosecond);
 
 } // namespace

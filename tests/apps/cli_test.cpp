@@ -5,6 +5,9 @@
 #include <array>
 #include <cstdio>
 #include <fstream>
+#include <iterator>
+#include <map>
+#include <set>
 #include <string>
 
 #include <google/protobuf/util/json_util.h>
@@ -30,6 +33,46 @@ TEST(Cli, EvaluateJsonHasTheContractFields) {
     EXPECT_NE(r.out.find(field), std::string::npos) << field;
   }
   EXPECT_EQ(report.robots_size(), 4);
+}
+
+// Short evaluations keep it to a few seconds; what is checked is the contract, not the figures.
+TEST(Cli, BenchJsonHasTheContractFields) {
+  const std::string path = testing::TempDir() + "adea_bench.json";
+  const auto r = run("bench --seconds 5 --set sim.evaluation_steps=200 --json " + path);
+  ASSERT_EQ(r.status, 0) << r.out;
+  std::ifstream in(path);
+  const std::string json((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  for (const char* field : {"\"results\"", "\"name\"", "\"threads\"", "\"evaluations_per_hour\"",
+                            "\"robot_steps_per_s\"", "\"speedup\"", "\"runtime_overhead\"",
+                            "\"peak_rss_mb\""}) {
+    EXPECT_NE(json.find(field), std::string::npos) << field;
+  }
+  adea::proto::BenchReport report;
+  ASSERT_TRUE(google::protobuf::util::JsonStringToMessage(json, &report).ok()) << json;
+  const unsigned all = report.hardware_threads();
+  std::map<std::string, std::set<unsigned>> seen;
+  for (const auto& result : report.results()) {
+    seen[result.name()].insert(result.threads());
+    EXPECT_GT(result.evaluations_per_hour(), 0.0) << result.name();
+    EXPECT_GT(result.robot_steps_per_s(), 0.0) << result.name();
+    EXPECT_GE(result.repeats(), 3u) << result.name();
+    EXPECT_EQ(result.name() == "swarm8", result.virtual_to_wall() > 0.0) << result.name();
+  }
+  for (const char* name : {"bare_full", "bare_mix", "bare_mix_stream", "evolve", "swarm8"}) {
+    EXPECT_EQ(seen[name], (all > 1 ? std::set<unsigned>{1u, all} : std::set<unsigned>{1u}))
+        << name;
+    ASSERT_TRUE(report.speedup().contains(name)) << name;
+    EXPECT_GT(report.speedup().at(name), 0.0) << name;
+  }
+  EXPECT_LT(report.runtime_overhead(), 1.0);
+  EXPECT_GT(report.peak_rss_mb(), 1.0);
+  EXPECT_NE(r.out.find("speed-up"), std::string::npos) << r.out; // the printed table's summary
+}
+
+TEST(Cli, BenchRejectsTooShortABudget) {
+  const auto r = run("bench --seconds 1");
+  EXPECT_EQ(r.status, 2) << r.out;
+  EXPECT_NE(r.out.find("--seconds"), std::string::npos) << r.out;
 }
 
 TEST(Cli, EvaluateIsDeterministic) {

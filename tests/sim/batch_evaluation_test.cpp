@@ -187,6 +187,21 @@ TEST(BatchEvaluation, LargeTurnsTakeTheScalarPathAndMatch) {
   expect_batches_match(model, random_case(6, 120), "large turns");
 }
 
+// A lane takes the next genome of the queue when its evaluation ends, so which lane runs which
+// genome depends on the order of the queue: reversing it must give the reversed results.
+TEST(BatchEvaluation, QueueOrderChangesNoResult) {
+  const Model model = default_model();
+  Case c = random_case(7, 3 * kBatchLanes + 5);
+  const auto forward = evaluate_batch(model, c.genomes, c.seeds);
+  std::reverse(c.genomes.begin(), c.genomes.end());
+  std::reverse(c.seeds.begin(), c.seeds.end());
+  const auto backward = evaluate_batch(model, c.genomes, c.seeds);
+  ASSERT_EQ(forward.size(), backward.size());
+  for (std::size_t i = 0; i < forward.size(); ++i) {
+    expect_identical(forward[i], backward[backward.size() - 1 - i], "reversed queue", i);
+  }
+}
+
 TEST(BatchEvaluation, RejectsBadCounts) {
   const Model model = default_model();
   const Genome g{};
