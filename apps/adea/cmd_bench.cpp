@@ -115,28 +115,9 @@ Work bare_generations(const sim::Model& model,
   return {evaluations, steps.load(), 0.0};
 }
 
-struct Measured {
-  double median_wall_s;
-  Work work;
-  unsigned repeats;
-};
-
-Measured measure(const std::function<Work()>& run, double budget_s) {
-  std::vector<double> walls;
-  Work work;
-  auto t0 = std::chrono::steady_clock::now();
-  work = run();
-  walls.push_back(seconds_since(t0));
-  // At least 3 repeats, more while the budget allows (at most 25).
-  const unsigned repeats =
-      static_cast<unsigned>(std::clamp(budget_s / std::max(walls[0], 1e-6), 3.0, 25.0));
-  while (walls.size() < repeats) {
-    t0 = std::chrono::steady_clock::now();
-    run();
-    walls.push_back(seconds_since(t0));
-  }
-  std::sort(walls.begin(), walls.end());
-  return {walls[walls.size() / 2], work, repeats};
+double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  return v[v.size() / 2];
 }
 
 int run(const cli::ParsedOptions& options) {
@@ -191,42 +172,80 @@ int run(const cli::ParsedOptions& options) {
        }},
   };
 
+  // Interleaved rounds: every round runs each case once on 1 thread and once on all, so that the
+  // machine's drift (other tenants, clock changes) falls on all of them alike. Ratios (speed-up,
+  // overhead) are medians of the ratios within a round; the figures are medians over rounds.
+  std::vector<unsigned> thread_counts{1u};
+  if (all > 1) {
+    thread_counts.push_back(all);
+  }
+  struct Samples {
+    Work work;
+    std::vector<double> walls;
+  };
+  std::map<std::pair<std::string, unsigned>, Samples> samples;
+  const auto run_round = [&] {
+    double wall = 0.0;
+    for (const auto& c : cases) {
+      for (unsigned t : thread_counts) {
+        const auto t0 = std::chrono::steady_clock::now();
+        const Work w = c.run(t);
+        const double dt = seconds_since(t0);
+        auto& sample = samples[{c.name, t}];
+        sample.work = w;
+        sample.walls.push_back(dt);
+        wall += dt;
+      }
+    }
+    return wall;
+  };
+  const double first_round_s = run_round();
+  // At least 3 rounds, more while the budget allows (at most 25).
+  const auto rounds = static_cast<unsigned>(
+      std::clamp(seconds / std::max(first_round_s, 1e-6), 3.0, 25.0));
+  for (unsigned k = 2; k <= rounds; ++k) {
+    std::fprintf(stderr, "round %u of %u (%.1f s each)\n", k, rounds, first_round_s);
+    run_round();
+  }
+  const auto ratio_of = [&](const std::pair<std::string, unsigned>& a,
+                            const std::pair<std::string, unsigned>& b) {
+    // Evaluations per hour of a over b, round by round.
+    const auto& sa = samples.at(a);
+    const auto& sb = samples.at(b);
+    std::vector<double> r;
+    for (std::size_t k = 0; k < sa.walls.size(); ++k) {
+      r.push_back((static_cast<double>(sa.work.evaluations) / sa.walls[k]) /
+                  (static_cast<double>(sb.work.evaluations) / sb.walls[k]));
+    }
+    return median(r);
+  };
+
   proto::BenchReport report;
   report.set_hardware_threads(all);
-  const double budget = seconds / static_cast<double>(cases.size() * 2);
   std::printf("%-15s %7s %16s %16s %9s %7s\n", "name", "threads", "evaluations/h", "robot-steps/s",
               "wall_s", "repeats");
-  std::map<std::string, std::map<unsigned, double>> eph;
   for (const auto& c : cases) {
-    for (unsigned t : {1u, all}) {
-      const Measured m = measure([&] { return c.run(t); }, budget);
+    for (unsigned t : thread_counts) {
+      const auto& sample = samples.at({c.name, t});
+      const double wall = median(sample.walls);
       auto* r = report.add_results();
       r->set_name(c.name);
       r->set_threads(t);
-      r->set_evaluations_per_hour(static_cast<double>(m.work.evaluations) * 3600.0 /
-                                  m.median_wall_s);
-      r->set_robot_steps_per_s(static_cast<double>(m.work.simulated_steps * clones) /
-                               m.median_wall_s);
-      r->set_wall_s(m.median_wall_s);
-      r->set_repeats(m.repeats);
-      r->set_evaluations(m.work.evaluations);
-      if (m.work.virtual_s > 0) {
-        r->set_virtual_to_wall(m.work.virtual_s / m.median_wall_s);
+      r->set_evaluations_per_hour(static_cast<double>(sample.work.evaluations) * 3600.0 / wall);
+      r->set_robot_steps_per_s(static_cast<double>(sample.work.simulated_steps * clones) / wall);
+      r->set_wall_s(wall);
+      r->set_repeats(rounds);
+      r->set_evaluations(sample.work.evaluations);
+      if (sample.work.virtual_s > 0) {
+        r->set_virtual_to_wall(sample.work.virtual_s / wall);
       }
-      eph[c.name][t] = r->evaluations_per_hour();
       std::printf("%-15s %7u %16.0f %16.0f %9.3f %7u\n", c.name.c_str(), t,
                   r->evaluations_per_hour(), r->robot_steps_per_s(), r->wall_s(), r->repeats());
-      std::fflush(stdout);
-      if (all == 1) {
-        break;
-      }
     }
+    (*report.mutable_speedup())[c.name] = ratio_of({c.name, all}, {c.name, 1u});
   }
-  for (const auto& [name, by_threads] : eph) {
-    (*report.mutable_speedup())[name] = by_threads.at(all) / by_threads.at(1);
-  }
-  report.set_runtime_overhead(1.0 - eph["evolve"][1] / eph["bare_mix"][1]);
-  report.set_runtime_overhead_all_threads(1.0 - eph["evolve"][all] / eph["bare_mix"][all]);
+  report.set_runtime_overhead(1.0 - ratio_of({"evolve", 1u}, {"bare_mix", 1u}));
+  report.set_runtime_overhead_all_threads(1.0 - ratio_of({"evolve", all}, {"bare_mix", all}));
   rusage usage{};
   getrusage(RUSAGE_SELF, &usage);
   report.set_peak_rss_mb(static_cast<double>(usage.ru_maxrss) / 1024.0);
@@ -261,12 +280,17 @@ const Command& bench_command() {
   static const Command command{
       {"bench",
        "Measure throughput in evaluations per hour: the bare embedded evaluation loop (no "
-       "actors; full-length evaluations and a GA run's real mix), adea evolve's pipeline, and an "
-       "8-robot adea swarm under the virtual clock, each on 1 and on all hardware threads, as "
-       "medians over repeats of a fixed amount of work. Prints a table, the speed-ups, the "
-       "runtime's overhead and peak memory.",
+       "actors, the batched evaluator; bare_full: full-length evaluations; bare_mix: a GA run's "
+       "real mix, generation by generation in the simulation pool's batches; bare_mix_stream: "
+       "the same mix streamed through the lanes), adea evolve's pipeline, and an 8-robot adea "
+       "swarm under the virtual clock, each on 1 and on all hardware threads. The cases run in "
+       "interleaved rounds of a fixed amount of work; figures are medians over rounds, ratios "
+       "medians of the ratios within a round. Prints a table, the speed-ups, the runtime's "
+       "overhead (evolve against bare_mix) and peak memory.",
        {
-           {"seconds", "S", "rough total time to spend on repeats (each case runs >= 3 times)",
+           {"seconds", "S",
+            "rough total time to spend on rounds (each round runs every case once; at least 3 "
+            "rounds, at most 25)",
             "60"},
            {"json", "FILE", "also write the results as JSON to FILE", ""},
            {"config", "FILE", "text-format adea.proto.Config (see proto/adea/config.proto)", ""},
