@@ -128,7 +128,13 @@ int run(const cli::ParsedOptions& options) {
   const std::uint32_t clones = model.clones;
 
   std::fprintf(stderr, "preparing workloads...\n");
-  const auto full = sim::full_length_workload(model, 4 * kStreamChunk);
+  // 4 chunks per thread of distinct full-length evaluations, run 4 times over: long enough that
+  // starting the threads is lost in it.
+  const auto distinct = sim::full_length_workload(model, 4 * kStreamChunk);
+  std::vector<actors::EvaluationTask> full;
+  for (int copy = 0; copy < 4; ++copy) {
+    full.insert(full.end(), distinct.begin(), distinct.end());
+  }
   constexpr std::uint32_t kEvolveRuns = 4, kGenerations = 30;
   const auto generations = actors::ga_mix_generations(config, kEvolveRuns, kGenerations);
   std::vector<actors::EvaluationTask> mix;
