@@ -128,7 +128,7 @@ int run(const cli::ParsedOptions& options) {
   const std::uint32_t clones = model.clones;
 
   std::fprintf(stderr, "preparing workloads...\n");
-  // 4 chunks per thread of distinct full-length evaluations, run 4 times over: long enough that
+  // 256 distinct full-length evaluations (4 chunks), run 4 times over: long enough that
   // starting the threads is lost in it.
   const auto distinct = sim::full_length_workload(model, 4 * kStreamChunk);
   std::vector<actors::EvaluationTask> full;
