@@ -1,9 +1,8 @@
 #pragma once
 // The robot's simulation worker pool: evaluates a generation's genomes on the runtime's worker
-// threads, in jobs_per_generation equal chunks, each run by the batched evaluator
-// (sim/batch_evaluation.hpp),
-// and answers at the virtual instant the robot's own CPU would have finished them one after the
-// other (simulated steps / sim_rate).
+// threads, in jobs_per_generation equal chunks, each by the batched evaluator
+// (sim/batch_evaluation.hpp), and answers at the virtual instant the robot's own CPU would have
+// finished them one after the other (simulated steps / sim_rate).
 #include <memory>
 #include <vector>
 

@@ -11,10 +11,10 @@ adea_add_library(adea_sim
   workloads.cpp
   world_physics.cpp)
 target_link_libraries(adea_sim PUBLIC adea_proto)
-# The batched evaluator is written in GCC vector types (sim/lanes.hpp). On a host without AVX its
-# square roots are lane loops, which vectorise only without errno (nothing reads it; the square
-# roots are the same). Its vector types never cross the file's boundary, so GCC's note that
-# passing them changes the ABI on such a host (-Wpsabi) does not apply.
+# The batched evaluator is written in GCC vector types (sim/lanes.hpp). Where a batch's width has
+# no square-root instruction its square roots are lane loops, which vectorise only without errno
+# (nothing reads it; the square roots are the same). Its vector types never leave the file, so
+# GCC's note that passing them changes the ABI on a host without AVX (-Wpsabi) does not apply.
 set_source_files_properties(batch_evaluation.cpp PROPERTIES COMPILE_OPTIONS
                             "-fno-math-errno;-Wno-psabi")
 # GCC 12's straight-line (SLP) vectoriser turns the complex-multiply shape of a 2-D rotation into

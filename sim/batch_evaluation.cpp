@@ -484,13 +484,10 @@ private:
 void run(const Model& model, const Genome* genomes, const std::uint64_t* seeds, std::size_t count,
          EvaluationResult* out) {
   // Without AVX the vector types are split into 128-bit pieces or single floats, and the lanes
-  // ran 3 times slower than the scalar evaluator (a -DADEA_NATIVE=OFF x86-64 build, bench_sim);
-  // and one genome needs no lanes. The scalar evaluator gives the same results.
-#if defined(__AVX__)
-  const bool scalar = count == 1;
-#else
-  const bool scalar = true;
-#endif
+  // ran 3 times slower than the scalar evaluator (a -DADEA_NATIVE=OFF x86-64 build, bench_sim).
+  // One genome needs no lanes, and an evaluation of no steps (make_model() forbids it) no loop.
+  // The scalar evaluator gives the same results.
+  const bool scalar = lanes::kNativeLanes == 1 || count == 1 || model.evaluation_steps == 0;
   if (scalar) {
     for (std::size_t t = 0; t < count; ++t) {
       out[t] = evaluate_genome(model, genomes[t], seeds[t]);
@@ -504,8 +501,8 @@ void run(const Model& model, const Genome* genomes, const std::uint64_t* seeds, 
     place_clones(model, rng, starts[t].poses);
     starts[t].rng = rng.state();
   }
-  // The batch is as wide as the host's registers (8 lanes with AVX, 16 with AVX-512), or 8
-  // when there are no more genomes than that.
+  // The batch is as wide as the host's registers (8 lanes with AVX, 16 with AVX-512), and 8
+  // wide when there are no more genomes than that.
   if (count <= 8 || lanes::kNativeLanes < kBatchLanes) {
     Batch<8>(model, genomes, starts, out).run();
   } else {

@@ -24,7 +24,7 @@ inline constexpr int kBatchLanes = 16;
 //
 // Evaluates genomes[l] with seeds[l] for l < count, 1 <= count <= kBatchLanes, into out[l].
 // out[l] equals evaluate_genome(model, genomes[l], seeds[l]). Throws what evaluate_genome throws
-// (place_clones' std::runtime_error) before any lane is run.
+// (place_clones' std::runtime_error); `out` may then hold some of the results.
 void evaluate_batch(const Model& model, const Genome* genomes, const std::uint64_t* seeds,
                     int count, EvaluationResult* out);
 

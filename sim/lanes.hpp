@@ -5,14 +5,18 @@
 // lane: element-wise + - * / are the scalar ones, sqrt is correctly rounded in both, and the build
 // contracts nothing (-ffp-contract=off), so a lane computes the same bits as the scalar code.
 // Comparisons give masks of -1 (true) or 0; `m ? a : b` selects lane by lane.
+//
+// Only sim/batch_evaluation.cpp includes this, and everything here has internal linkage: the
+// bodies depend on the instruction set the file is built for.
 #include <cstdint>
 #include <cstring>
 
-#if defined(__AVX512F__) || defined(__AVX__)
+#if defined(__AVX__)
 #include <immintrin.h>
 #endif
 
 namespace adea::sim::lanes {
+namespace {
 
 template <int K> struct Of {
   typedef float f __attribute__((vector_size(4 * K)));
@@ -20,77 +24,78 @@ template <int K> struct Of {
   typedef std::uint64_t u __attribute__((vector_size(8 * K)));
 };
 
+// Every lane `x`. `x - 0` rather than `0 + x`: +0 + -0 is +0, which would lose a -0's sign.
 template <class V, class T> inline V splat(T x) {
-  return V{} + x;
+  return x - V{};
 }
 
-// The host's widest square root and mask test, applied to each register-sized piece of a batch
-// (GCC splits a batch wider than the host's registers into such pieces for everything else).
+// The widest registers of the host (floats per register), and so the natural batch width.
 #if defined(__AVX512F__)
 inline constexpr int kNativeLanes = 16;
-inline __m512 native_sqrt(__m512 x) {
-  // The masked form: the unmasked intrinsic reads an "undefined" register that GCC 12 warns of.
-  return _mm512_mask_sqrt_ps(x, 0xffff, x);
-}
-inline bool native_any(__m512i x) {
-  return _mm512_test_epi32_mask(x, x) != 0;
-}
-using NativeF = __m512;
-using NativeI = __m512i;
 #elif defined(__AVX__)
 inline constexpr int kNativeLanes = 8;
-inline __m256 native_sqrt(__m256 x) {
-  return _mm256_sqrt_ps(x);
-}
-inline bool native_any(__m256i x) {
-  return _mm256_testz_si256(x, x) == 0;
-}
-using NativeF = __m256;
-using NativeI = __m256i;
 #else
 inline constexpr int kNativeLanes = 1;
 #endif
 
-template <int K> inline typename Of<K>::f sqrt(typename Of<K>::f v) {
-  if constexpr (kNativeLanes > 1 && K % kNativeLanes == 0) {
-#if defined(__AVX__)
-    NativeF parts[K / kNativeLanes];
-    std::memcpy(parts, &v, sizeof v);
-    for (auto& p : parts) {
-      p = native_sqrt(p);
-    }
-    std::memcpy(&v, parts, sizeof v);
-#endif
-    return v;
-  } else {
-    typename Of<K>::f out;
-    for (int l = 0; l < K; ++l) {
-      out[l] = __builtin_sqrtf(v[l]);
-    }
-    return out;
+// Applies `op` to each W-float piece of `v` (W = 16 or 8, the register the intrinsic takes).
+template <class Piece, class V, class Op> inline V by_pieces(V v, Op op) {
+  Piece parts[sizeof(V) / sizeof(Piece)];
+  std::memcpy(parts, &v, sizeof v);
+  for (auto& p : parts) {
+    p = op(p);
   }
+  std::memcpy(&v, parts, sizeof v);
+  return v;
+}
+
+template <int K> inline typename Of<K>::f sqrt(typename Of<K>::f v) {
+#if defined(__AVX512F__)
+  if constexpr (K % 16 == 0) {
+    // The masked form: the unmasked intrinsic reads an "undefined" register GCC 12 warns of.
+    return by_pieces<__m512>(v, [](__m512 x) { return _mm512_mask_sqrt_ps(x, 0xffff, x); });
+  }
+#endif
+#if defined(__AVX__)
+  if constexpr (K % 8 == 0) {
+    return by_pieces<__m256>(v, [](__m256 x) { return _mm256_sqrt_ps(x); });
+  }
+#endif
+  for (int l = 0; l < K; ++l) {
+    v[l] = __builtin_sqrtf(v[l]);
+  }
+  return v;
 }
 
 // Whether any lane of mask `m` is set.
 template <int K> inline bool any(typename Of<K>::i m) {
-  if constexpr (kNativeLanes > 1 && K % kNativeLanes == 0) {
-#if defined(__AVX__)
-    NativeI parts[K / kNativeLanes];
+#if defined(__AVX512F__)
+  if constexpr (K % 16 == 0) {
+    __m512i parts[K / 16];
     std::memcpy(parts, &m, sizeof m);
-    NativeI acc = parts[0];
-    for (int p = 1; p < K / kNativeLanes; ++p) {
-      acc = reinterpret_cast<NativeI>(reinterpret_cast<typename Of<kNativeLanes>::i>(acc) |
-                                      reinterpret_cast<typename Of<kNativeLanes>::i>(parts[p]));
-    }
-    return native_any(acc);
-#endif
-  } else {
-    std::int32_t acc = 0;
-    for (int l = 0; l < K; ++l) {
-      acc |= m[l];
+    __mmask16 acc = 0;
+    for (const auto& p : parts) {
+      acc |= _mm512_test_epi32_mask(p, p);
     }
     return acc != 0;
   }
+#endif
+#if defined(__AVX__)
+  if constexpr (K % 8 == 0) {
+    __m256i parts[K / 8];
+    std::memcpy(parts, &m, sizeof m);
+    bool acc = false;
+    for (const auto& p : parts) {
+      acc |= _mm256_testz_si256(p, p) == 0;
+    }
+    return acc;
+  }
+#endif
+  std::int32_t acc = 0;
+  for (int l = 0; l < K; ++l) {
+    acc |= m[l];
+  }
+  return acc != 0;
 }
 
 // std::fabs lane by lane: the sign bit cleared.
@@ -99,4 +104,5 @@ template <int K> inline typename Of<K>::f abs(typename Of<K>::f v) {
   return reinterpret_cast<typename Of<K>::f>(reinterpret_cast<I>(v) & 0x7fffffff);
 }
 
+} // namespace
 } // namespace adea::sim::lanes

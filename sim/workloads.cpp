@@ -2,6 +2,7 @@
 
 #include <stdexcept>
 
+#include "sim/batch_evaluation.hpp"
 #include "sim/evaluation.hpp"
 #include "sim/rng.hpp"
 
@@ -31,6 +32,17 @@ std::vector<EvaluationTask> random_genome_workload(std::size_t count, std::uint6
     tasks[i].seed = i;
   }
   return tasks;
+}
+
+std::vector<EvaluationResult> evaluate_tasks(const Model& model,
+                                             std::span<const EvaluationTask> tasks) {
+  std::vector<Genome> genomes;
+  std::vector<std::uint64_t> seeds;
+  for (const auto& t : tasks) {
+    genomes.push_back(t.genome);
+    seeds.push_back(t.seed);
+  }
+  return evaluate_batch(model, genomes, seeds);
 }
 
 } // namespace adea::sim

@@ -1,5 +1,6 @@
-// `adea bench`: evaluations per hour, measured honestly in one run. Each measurement is a fixed
-// amount of work repeated, and reported as the median; ratios come from the same run.
+// `adea bench`: evaluations per hour, measured honestly in one run. Every case is a fixed amount
+// of work; the cases run in interleaved rounds after a warm-up round, figures are medians over
+// the rounds and ratios medians of the ratios within a round.
 #include <sys/resource.h>
 
 #include <algorithm>
@@ -46,17 +47,11 @@ std::uint64_t steps_of(const std::vector<sim::EvaluationResult>& results) {
   return steps;
 }
 
-// `tasks[first, first + count)` through the batched evaluator (sim/batch_evaluation.hpp).
+// `tasks[first, first + count)` through the batched evaluator.
 std::uint64_t evaluate_chunk(const sim::Model& model,
                              const std::vector<actors::EvaluationTask>& tasks, std::size_t first,
                              std::size_t count) {
-  std::vector<sim::Genome> genomes;
-  std::vector<std::uint64_t> seeds;
-  for (std::size_t i = first; i < first + count; ++i) {
-    genomes.push_back(tasks[i].genome);
-    seeds.push_back(tasks[i].seed);
-  }
-  return steps_of(sim::evaluate_batch(model, genomes, seeds));
+  return steps_of(sim::evaluate_tasks(model, std::span(tasks).subspan(first, count)));
 }
 
 // The bare embedded loop at its fastest, no actors: `threads` plain threads taking chunks of
@@ -205,11 +200,13 @@ int run(const cli::ParsedOptions& options) {
     }
     return wall;
   };
+  // A warm-up round (first touches of memory, the CPU's clock ramping up), not counted; it also
+  // tells how many rounds the budget allows: at least 3, at most 25.
   const double first_round_s = run_round();
-  // At least 3 rounds, more while the budget allows (at most 25).
+  samples.clear();
   const auto rounds = static_cast<unsigned>(
       std::clamp(seconds / std::max(first_round_s, 1e-6), 3.0, 25.0));
-  for (unsigned k = 2; k <= rounds; ++k) {
+  for (unsigned k = 1; k <= rounds; ++k) {
     std::fprintf(stderr, "round %u of %u (%.1f s each)\n", k, rounds, first_round_s);
     run_round();
   }

@@ -53,15 +53,9 @@ void batched(benchmark::State& state, const std::vector<EvaluationTask>& tasks) 
 // The whole task list through the lanes at once: a lane that ends takes the next task.
 void streamed(benchmark::State& state, const std::vector<EvaluationTask>& tasks) {
   const auto model = adea::sim::default_model();
-  std::vector<adea::sim::Genome> genomes;
-  std::vector<std::uint64_t> seeds;
-  for (const auto& t : tasks) {
-    genomes.push_back(t.genome);
-    seeds.push_back(t.seed);
-  }
   std::int64_t robot_steps = 0;
   for (auto _ : state) {
-    for (const auto& r : adea::sim::evaluate_batch(model, genomes, seeds)) {
+    for (const auto& r : adea::sim::evaluate_tasks(model, tasks)) {
       benchmark::DoNotOptimize(r.utility);
       robot_steps += static_cast<std::int64_t>(r.steps_run) * model.clones;
     }
