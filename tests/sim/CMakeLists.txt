@@ -10,3 +10,11 @@ adea_add_test(test_sim LABEL sim LIBS adea_sim SOURCES
   sensor_geometry_test.cpp
   sensor_table_test.cpp
   world_physics_test.cpp)
+
+# Results are the same bytes on any x86-64 only if the model's float operations are not fused
+# into multiply-adds, which GCC does in places in spite of -ffp-contract=off (see
+# sim/CMakeLists.txt). This fails if any fused multiply-add is found in the compiled model.
+add_test(NAME sim.NoFusedMultiplyAdd
+         COMMAND sh -c "! objdump -d \"$1\" | grep -E '[[:space:]]vfn?m(add|sub)'" sh
+                 $<TARGET_FILE:adea_sim>)
+set_tests_properties(sim.NoFusedMultiplyAdd PROPERTIES LABELS sim)
