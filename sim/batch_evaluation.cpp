@@ -32,8 +32,6 @@ namespace {
 
 constexpr int kInputs = epuck::kControllerInputs;
 constexpr float kInf = kNothingSeen;
-// kinematics.cpp's kSeriesLimit: at or beyond it advance_pose() uses std::cos and std::sin.
-constexpr float kSeriesLimit = 0.25f;
 
 // The model's numbers as the scalar code forms them (same expressions, so the same roundings),
 // once per batch instead of once per use.
@@ -53,14 +51,11 @@ struct Constants {
         collide_wall2((m.arena_radius_mm - m.body_radius_mm) *
                       (m.arena_radius_mm - m.body_radius_mm)),
         collide_gap2((2.0f * m.body_radius_mm) * (2.0f * m.body_radius_mm)),
-        per_step_products(m.fitness == FitnessReading::average_of_products) {
+        per_step_products(m.fitness == FitnessReading::average_of_products),
+        table_slope(m.sensor_table.raw_slopes()) {
     for (const auto& p : m.sensor_table.points()) {
       table_d.push_back(p.distance_mm);
       table_raw.push_back(p.raw);
-    }
-    // SensorTable's raw_slope_, by its constructor's expression.
-    for (std::size_t i = 0; i + 1 < table_d.size(); ++i) {
-      table_slope.push_back((table_raw[i + 1] - table_raw[i]) / (table_d[i + 1] - table_d[i]));
     }
   }
 
@@ -89,7 +84,6 @@ template <int K> struct Kernel {
   static F sqrt(F v) { return lanes::sqrt<K>(v); }
   static bool any(I m) { return lanes::any<K>(m); }
   static F abs(F v) { return lanes::abs<K>(v); }
-  static F clamp_unit(F v) { return v < f(-1.0f) ? f(-1.0f) : (v > f(1.0f) ? f(1.0f) : v); }
 
   // A sensor's field of view, placed on the body, in every lane.
   struct View {
@@ -300,25 +294,18 @@ template <int K> struct Kernel {
     const F right_mm_s = S.right[i] * f(c.max_speed);
     const F forward = f(0.5f) * (left_mm_s + right_mm_s) * f(c.step_s);
     const F phi = (right_mm_s - left_mm_s) / f(c.axle) * f(c.step_s);
-    const F p2 = phi * phi;
-    const F cos_phi =
-        f(1.0f) -
-        p2 * (f(1.0f / 2) - p2 * (f(1.0f / 24) - p2 * (f(1.0f / 720) - p2 * f(1.0f / 40320))));
-    const F sinc = f(1.0f) - p2 * (f(1.0f / 6) - p2 * (f(1.0f / 120) - p2 * f(1.0f / 5040)));
-    const F sin_phi = phi * sinc;
-    const F versinc =
-        phi * (f(1.0f / 2) - p2 * (f(1.0f / 24) - p2 * (f(1.0f / 720) - p2 * f(1.0f / 40320))));
+    const ArcTerms<F> t = arc_series(phi);
     const F hx = S.hx[i];
     const F hy = S.hy[i];
-    const F locx = forward * sinc;
-    const F locy = forward * versinc;
+    const F locx = forward * t.sinc;
+    const F locy = forward * t.versinc;
     const F nx = S.px[i] + (hx * locx - hy * locy);
     const F ny = S.py[i] + (hy * locx + hx * locy);
-    const F gx = hx * cos_phi - hy * sin_phi;
-    const F gy = hy * cos_phi + hx * sin_phi;
+    const F gx = hx * t.cos_phi - hy * t.sin_phi;
+    const F gy = hy * t.cos_phi + hx * t.sin_phi;
     const F k = f(1.5f) - f(0.5f) * (gx * gx + gy * gy);
     const I on = S.active;
-    const I big = on & ~(abs(phi) < f(kSeriesLimit));
+    const I big = on & ~(abs(phi) < f(kArcSeriesLimit));
     const F old_px = S.px[i];
     const F old_py = S.py[i];
     S.px[i] = on ? nx : S.px[i];

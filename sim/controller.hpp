@@ -20,8 +20,12 @@ struct WheelCommand {
   float right = 0.0f; // [-1, 1] of max speed
 };
 
-inline float clamp_unit(float v) {
-  return v < -1.0f ? -1.0f : (v > 1.0f ? 1.0f : v);
+// v clamped into [-1, 1]. A template so that the batched evaluator clamps SIMD lanes with the
+// same comparisons (T{} is zero in every lane, so lo and hi are -1 and 1 in every lane).
+template <class T> inline T clamp_unit(T v) {
+  const T lo = -1.0f - T{};
+  const T hi = 1.0f - T{};
+  return v < lo ? lo : (v > hi ? hi : v);
 }
 
 inline WheelCommand run_controller(const Genome& w,

@@ -30,6 +30,8 @@ public:
   // Noise fraction at `distance_mm`, interpolated like raw_at; 0 past range_mm().
   float noise_at(float distance_mm) const;
   const std::vector<SensorTablePoint>& points() const { return points_; }
+  // raw_at()'s slope of each segment [i, i + 1].
+  const std::vector<float>& raw_slopes() const { return raw_slope_; }
 
 private:
   std::vector<SensorTablePoint> points_;
