@@ -292,8 +292,8 @@ const Command& bench_command() {
        "overhead (evolve against bare_mix) and peak memory.",
        {
            {"seconds", "S",
-            "rough total time to spend on rounds (each round runs every case once; at least 3 "
-            "rounds, at most 25)",
+            "rough total time to spend on rounds (a round runs every case once on each thread "
+            "count; after a warm-up round, at least 3 rounds and at most 25)",
             "60"},
            {"json", "FILE", "also write the results as JSON to FILE", ""},
            {"config", "FILE", "text-format adea.proto.Config (see proto/adea/config.proto)", ""},
