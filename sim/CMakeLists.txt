@@ -17,10 +17,10 @@ target_link_libraries(adea_sim PUBLIC adea_proto)
 # GCC's note that passing them changes the ABI on a host without AVX (-Wpsabi) does not apply.
 set_source_files_properties(batch_evaluation.cpp PROPERTIES COMPILE_OPTIONS
                             "-fno-math-errno;-Wno-psabi")
-# GCC 12's straight-line (SLP) vectoriser turns the complex-multiply shape of a 2-D rotation into
-# vfmaddsub in spite of -ffp-contract=off, so the sensor geometry's rounding would depend on the
-# instruction set (found: sensor_geometry.cpp, sense_distances). Without SLP there no multiply-add
-# is fused and a run is the same bytes on any x86-64 (and the batched evaluator, whose test
-# compares it with the scalar one exactly, needs no second rounding).
-set_source_files_properties(sensor_geometry.cpp
-                            PROPERTIES COMPILE_OPTIONS "-fno-tree-slp-vectorize")
+# GCC 12's straight-line (SLP) vectoriser turns the complex-multiply shape of a 2-D rotation
+# (sim/vec2.hpp's rotate, used throughout) into vfmaddsub in spite of -ffp-contract=off, so the
+# model's rounding would depend on the instruction set (found first in sense_distances). Without
+# SLP no multiply-add is fused and a run is the same bytes on any x86-64; the ctest
+# sim.NoFusedMultiplyAdd checks the library. The whole library, not the files where it was seen:
+# any file that rotates is exposed.
+target_compile_options(adea_sim PRIVATE -fno-tree-slp-vectorize)

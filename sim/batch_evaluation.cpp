@@ -437,10 +437,9 @@ private:
     S.task[l] = static_cast<int>(next_++);
   }
 
-  // FitnessAccumulator::averages() and utility(), and evaluate_genome()'s minimum, of lane `l`.
+  // Lane `l`'s result, its outcomes by evaluate_genome()'s own code from the lane's sums.
   void finish(int l) {
     const auto& S = *state_;
-    const float k = 1.0f / static_cast<float>(c_.steps);
     EvaluationResult& r = out_[S.task[l]];
     r = EvaluationResult{};
     r.steps_run = static_cast<std::uint32_t>(S.steps_run[l]);
@@ -448,15 +447,13 @@ private:
     r.aborted = r.cause != AbortCause::none;
     r.robot_a = S.robot_a[l];
     r.robot_b = S.robot_b[l];
-    r.robots.resize(static_cast<std::size_t>(c_.n));
-    r.utility = 1.0f;
+    FitnessAccumulator fitness[kMaxClones];
     for (int i = 0; i < c_.n; ++i) {
-      RobotOutcome& o = r.robots[static_cast<std::size_t>(i)];
-      o.terms = {S.sum_v[i][l] * k, S.sum_dv[i][l] * k, S.sum_p[i][l] * k};
-      o.utility = c_.per_step_products ? S.sum_prod[i][l] / static_cast<float>(c_.steps)
-                                       : utility_of(o.terms);
-      r.utility = std::min(r.utility, o.utility);
+      fitness[i] = FitnessAccumulator(model_.fitness,
+                                      {S.sum_v[i][l], S.sum_dv[i][l], S.sum_p[i][l]},
+                                      S.sum_prod[i][l]);
     }
+    set_outcomes(model_, fitness, r);
   }
 
   const Model& model_;

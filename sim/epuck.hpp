@@ -30,6 +30,9 @@ inline constexpr std::array<SensorMount, 8> kAllSensors{{
 inline constexpr int kControllerInputs = 6;
 inline constexpr std::array<int, kControllerInputs> kInputSensorIndex{7, 6, 5, 0, 1, 2};
 
+// The proximity sensors' 12-bit converter: readings lie in [0, 4095].
+inline constexpr float kRawFullScale = 4095.0f;
+
 // Real-robot calibration: distance (mm) -> 12-bit raw reading -> Gaussian noise s.d. as a fraction
 // of the reading. Source: Webots `E-puckDistanceSensor.proto` lookup table.
 struct CalibrationPoint {

@@ -2,9 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
-#include <numbers>
 #include <stdexcept>
 
+#include "sim/random_pose.hpp"
 #include "sim/sensor_geometry.hpp"
 
 namespace adea::sim {
@@ -33,17 +33,13 @@ void place_clones(const Model& model, Rng& rng, Pose* poses) {
       if (++tries > kMaxTries) {
         throw std::runtime_error("place_clones: no free start pose after 100000 tries");
       }
-      // sqrt of a uniform radius fraction: uniform over the disc's area.
-      const float r = free_radius * std::sqrt(rng.uniform01());
-      const double a = 2.0 * std::numbers::pi * rng.uniform01_double();
-      const Vec2 p{r * static_cast<float>(std::cos(a)), r * static_cast<float>(std::sin(a))};
+      const Vec2 p = uniform_in_disc(rng, free_radius);
       bool clear = true;
       for (std::uint32_t j = 0; j < i && clear; ++j) {
         clear = norm2(p - poses[j].position_mm) >= min_gap * min_gap;
       }
       if (clear) {
-        const double h = 2.0 * std::numbers::pi * rng.uniform01_double();
-        poses[i] = {p, {static_cast<float>(std::cos(h)), static_cast<float>(std::sin(h))}};
+        poses[i] = {p, uniform_heading(rng)};
         break;
       }
     }
@@ -136,14 +132,19 @@ EvaluationResult evaluate_genome(const Model& model, const Genome& genome, std::
     }
   }
 
+  set_outcomes(model, fitness, result);
+  return result;
+}
+
+void set_outcomes(const Model& model, const FitnessAccumulator* fitness, EvaluationResult& result) {
+  const std::size_t n = model.clones;
   result.robots.resize(n);
   result.utility = 1.0f;
-  for (int i = 0; i < n; ++i) {
+  for (std::size_t i = 0; i < n; ++i) {
     result.robots[i].terms = fitness[i].averages(model.evaluation_steps);
     result.robots[i].utility = fitness[i].utility(model.fitness, model.evaluation_steps);
     result.utility = std::min(result.utility, result.robots[i].utility);
   }
-  return result;
 }
 
 } // namespace adea::sim

@@ -59,6 +59,10 @@ float sensor_activation(const Model& model, float distance_mm, Rng& rng);
 // The same with the noise's uniform draw `u` in [0, 1) given.
 float sensor_activation(const Model& model, float distance_mm, float u);
 
+// result.robots and result.utility (the lowest robot's) from the clones' accumulators, which ran
+// for model.clones robots.
+void set_outcomes(const Model& model, const FitnessAccumulator* fitness, EvaluationResult& result);
+
 EvaluationResult evaluate_genome(const Model& model, const Genome& genome, std::uint64_t seed,
                                  EvaluationObserver* observer = nullptr);
 

@@ -29,6 +29,10 @@ public:
   // Only the average-of-products reading needs the per-step product (and its square root).
   explicit FitnessAccumulator(FitnessReading reading)
       : per_step_products_(reading == FitnessReading::average_of_products) {}
+  // One that has already summed `sums` and `sum_of_products` (the batched evaluator's lanes).
+  FitnessAccumulator(FitnessReading reading, FitnessTerms sums, float sum_of_products)
+      : sum_(sums), sum_product_(sum_of_products),
+        per_step_products_(reading == FitnessReading::average_of_products) {}
 
   // One control step: wheel commands in [-1, 1], the step's most active sensor in [0, 1].
   void add_step(float left, float right, float max_activation) {

@@ -1,5 +1,6 @@
 #include "sim/model.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <string>
@@ -11,7 +12,6 @@ namespace adea::sim {
 namespace {
 
 constexpr float kEpuckBodyRadiusMm = 35.0f; // e-puck.org: 70 mm diameter
-constexpr float kSensorRawMax = 4095.0f;    // the proximity sensors' 12-bit converter
 
 } // namespace
 
@@ -28,6 +28,18 @@ SensorGeometry make_sensor_geometry(const epuck::SensorMount& mount, float body_
   return s;
 }
 
+SensorRing make_sensor_ring(double aperture_deg, float body_radius_mm, std::span<const int> mounts,
+                            std::span<SensorGeometry> out) {
+  const double half = 0.5 * aperture_deg * std::numbers::pi / 180.0;
+  float reach = 0.0f;
+  for (std::size_t k = 0; k < mounts.size(); ++k) {
+    out[k] = make_sensor_geometry(epuck::kAllSensors[static_cast<std::size_t>(mounts[k])],
+                                  body_radius_mm, half);
+    reach = std::max(reach, std::sqrt(norm2(out[k].position_mm)));
+  }
+  return {static_cast<float>(std::cos(half)), reach};
+}
+
 Model make_model(const proto::SimConfig& c) {
   Model m;
   check_range("arena_diameter_mm", c.arena_diameter_mm(), 0.0, 100000.0, true);
@@ -39,7 +51,7 @@ Model make_model(const proto::SimConfig& c) {
   check_range("clones", c.clones(), 1.0, kMaxClones, false);
   check_range("start_clearance_mm", c.start_clearance_mm(), 0.0, 1000.0, false);
   check_range("sensor_aperture_deg", c.sensor_aperture_deg(), 0.0, 179.0, true);
-  check_range("sensor_noise_raw", c.sensor_noise_raw(), 0.0, kSensorRawMax, false);
+  check_range("sensor_noise_raw", c.sensor_noise_raw(), 0.0, epuck::kRawFullScale, false);
   check_range("activation_full_scale_raw", c.activation_full_scale_raw(), 0.0, 1e6, true);
   check_range("motor_bias", c.motor_bias(), -1.0, 1.0, false);
 
@@ -77,19 +89,13 @@ Model make_model(const proto::SimConfig& c) {
     for (const auto& p : c.sensor_table()) {
       points.push_back({p.distance_mm(), p.raw(), p.noise()});
     }
-    m.sensor_table = SensorTable(std::move(points), kSensorRawMax);
+    m.sensor_table = SensorTable(std::move(points), epuck::kRawFullScale);
   }
 
-  const double half = 0.5 * c.sensor_aperture_deg() * std::numbers::pi / 180.0;
-  m.cos_half_aperture = static_cast<float>(std::cos(half));
-  float reach = 0.0f;
-  for (int k = 0; k < epuck::kControllerInputs; ++k) {
-    auto& s = m.sensors[k];
-    s = make_sensor_geometry(epuck::kAllSensors[epuck::kInputSensorIndex[k]], m.body_radius_mm,
-                             half);
-    reach = std::max(reach, std::sqrt(norm2(s.position_mm)));
-  }
-  m.sensor_reach_mm = reach + m.sensor_table.range_mm();
+  const SensorRing ring =
+      make_sensor_ring(c.sensor_aperture_deg(), m.body_radius_mm, epuck::kInputSensorIndex, m.sensors);
+  m.cos_half_aperture = ring.cos_half_aperture;
+  m.sensor_reach_mm = ring.apex_reach_mm + m.sensor_table.range_mm();
   return m;
 }
 

@@ -3,6 +3,7 @@
 // plain numbers the hot loop reads. Build one with make_model(); it never changes afterwards.
 #include <array>
 #include <cstdint>
+#include <span>
 
 #include "adea/sim_config.pb.h"
 #include "sim/epuck.hpp"
@@ -29,6 +30,16 @@ struct SensorGeometry {
 // `half_aperture_rad`. Shared by the embedded model (6 sensors) and the world (all 8).
 SensorGeometry make_sensor_geometry(const epuck::SensorMount& mount, float body_radius_mm,
                                     double half_aperture_rad);
+
+// Fills out[k] with the geometry of epuck::kAllSensors[mounts[k]] for an aperture of
+// `aperture_deg` (out.size() == mounts.size()). Returns the aperture's cos_half_aperture, and the
+// farthest a sensor's apex lies from the body's centre.
+struct SensorRing {
+  float cos_half_aperture;
+  float apex_reach_mm;
+};
+SensorRing make_sensor_ring(double aperture_deg, float body_radius_mm, std::span<const int> mounts,
+                            std::span<SensorGeometry> out);
 
 struct Model {
   float arena_radius_mm = 300.0f;

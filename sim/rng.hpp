@@ -86,6 +86,11 @@ public:
     return std::sqrt(-2.0 * std::log(u1)) * std::cos(2.0 * std::numbers::pi * u2);
   }
   float normal() { return static_cast<float>(normal_double()); }
+  // Moves the stream on exactly as normal() does, without computing the value.
+  constexpr void skip_normal() {
+    next_u64();
+    next_u64();
+  }
   // Uniform integer in [0, n), n > 0 (Lemire's multiply-shift; the bias is below 2^-32 for n <
   // 2^32).
   constexpr std::uint64_t below(std::uint64_t n) {

@@ -47,7 +47,7 @@ SensorTable SensorTable::epuck_default() {
   for (const auto& c : epuck::kCalibration) {
     points.push_back({c.distance_mm, c.raw, c.noise});
   }
-  return SensorTable(std::move(points), 4095.0f);
+  return SensorTable(std::move(points), epuck::kRawFullScale);
 }
 
 float SensorTable::raw_at(float distance_mm) const {
@@ -57,12 +57,17 @@ float SensorTable::raw_at(float distance_mm) const {
   if (distance_mm <= points_.front().distance_mm) {
     return points_.front().raw;
   }
-  // The segment [i, i+1] holding the distance; tables are short, so a linear scan is fastest.
+  const std::size_t i = segment(distance_mm);
+  return points_[i].raw + raw_slope_[i] * (distance_mm - points_[i].distance_mm);
+}
+
+std::size_t SensorTable::segment(float distance_mm) const {
+  // Tables are short, so a linear scan is fastest.
   std::size_t i = 0;
   while (points_[i + 1].distance_mm <= distance_mm) {
     ++i;
   }
-  return points_[i].raw + raw_slope_[i] * (distance_mm - points_[i].distance_mm);
+  return i;
 }
 
 float SensorTable::noise_at(float distance_mm) const {
@@ -72,10 +77,7 @@ float SensorTable::noise_at(float distance_mm) const {
   if (distance_mm <= points_.front().distance_mm) {
     return points_.front().noise;
   }
-  std::size_t i = 0;
-  while (points_[i + 1].distance_mm <= distance_mm) {
-    ++i;
-  }
+  const std::size_t i = segment(distance_mm);
   const auto& a = points_[i];
   const auto& b = points_[i + 1];
   return a.noise +

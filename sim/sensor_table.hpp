@@ -34,6 +34,10 @@ public:
   const std::vector<float>& raw_slopes() const { return raw_slope_; }
 
 private:
+  // The segment [i, i + 1] holding `distance_mm`, which lies past the first point and before
+  // range_mm().
+  std::size_t segment(float distance_mm) const;
+
   std::vector<SensorTablePoint> points_;
   std::vector<float> raw_slope_; // per segment, so a lookup is one multiply-add
 };

@@ -3,11 +3,11 @@
 #include <algorithm>
 #include <cfloat>
 #include <cmath>
-#include <numbers>
 #include <stdexcept>
 #include <string>
 
 #include "sim/config_error.hpp"
+#include "sim/random_pose.hpp"
 #include "sim/rng.hpp"
 #include "sim/sensor_geometry.hpp"
 
@@ -88,14 +88,11 @@ WorldParams make_world_params(const proto::WorldConfig& c, const SensorTable& ta
   p.ir_gene_period_s = c.ir_gene_period_s();
   p.ir_loss_probability = c.ir_loss_probability();
 
-  const double half = 0.5 * c.sensor_aperture_deg() * std::numbers::pi / 180.0;
-  p.cos_half_aperture = static_cast<float>(std::cos(half));
-  float reach = 0.0f;
-  for (std::size_t k = 0; k < p.sensors.size(); ++k) {
-    p.sensors[k] = make_sensor_geometry(epuck::kAllSensors[k], p.body_radius_mm, half);
-    reach = std::max(reach, std::sqrt(norm2(p.sensors[k].position_mm)));
-  }
-  p.sensor_reach_mm = reach + p.table.range_mm();
+  constexpr std::array<int, 8> kAllMounts{0, 1, 2, 3, 4, 5, 6, 7}; // ps0..ps7
+  const SensorRing ring =
+      make_sensor_ring(c.sensor_aperture_deg(), p.body_radius_mm, kAllMounts, p.sensors);
+  p.cos_half_aperture = ring.cos_half_aperture;
+  p.sensor_reach_mm = ring.apex_reach_mm + p.table.range_mm();
   return p;
 }
 
@@ -182,13 +179,9 @@ void WorldPhysics::place_bodies(std::uint32_t robots) {
       if (tries == kMaxPlacementTries) {
         throw too_dense();
       }
-      // sqrt of a uniform radius fraction: uniform over the disc's area.
-      const float d = free_radius * std::sqrt(rng.uniform01());
-      const double a = 2.0 * std::numbers::pi * rng.uniform01_double();
-      const Vec2 p{d * static_cast<float>(std::cos(a)), d * static_cast<float>(std::sin(a))};
+      const Vec2 p = uniform_in_disc(rng, free_radius);
       if (!overlaps_any(i, p)) {
-        const double h = 2.0 * std::numbers::pi * rng.uniform01_double();
-        poses_.push_back({p, {static_cast<float>(std::cos(h)), static_cast<float>(std::sin(h))}});
+        poses_.push_back({p, uniform_heading(rng)});
         grid_.insert(i, p);
         break;
       }
@@ -236,6 +229,8 @@ void WorldPhysics::resolve_contacts() {
 
   // Projection (position-based dynamics, Jakobsen 2001): remove each contact's overlap along its
   // normal and keep the tangential motion, which is what makes bodies slide.
+  // Whether grid_ holds the current positions: so after a pass that moved nothing.
+  bool grid_current = false;
   for (int pass = 0; pass < kContactPasses; ++pass) {
     grid_.rebuild(poses_);
     bool moved = false;
@@ -276,6 +271,7 @@ void WorldPhysics::resolve_contacts() {
       }
     }
     if (!moved) {
+      grid_current = true;
       break;
     }
   }
@@ -286,7 +282,10 @@ void WorldPhysics::resolve_contacts() {
   // more body (two reverted bodies never overlap), so this ends within n rounds.
   std::fill(reverted_.begin(), reverted_.end(), std::uint8_t{0});
   while (true) {
-    grid_.rebuild(poses_);
+    if (!grid_current) {
+      grid_.rebuild(poses_);
+    }
+    grid_current = false; // a round that finds nothing ends the loop; one that does reverts
     bool any = false;
     for (std::uint32_t i = 0; i < n; ++i) {
       const Vec2 p = poses_[i].position_mm;
@@ -311,27 +310,28 @@ std::array<std::uint16_t, 8> WorldPhysics::sense(std::uint32_t robot) const {
   const SensorTable& table = params_.table;
   const float range = table.range_mm();
   const float radius = params_.arena_radius_mm;
-  const float wall_inner = radius - range;
   Rng rng(
       derive_seed(seed_, robot, StreamPurpose::world, stream_counter(WorldStream::sensing, tick_)));
   std::array<std::uint16_t, 8> out{};
   for (std::size_t k = 0; k < out.size(); ++k) {
     const FieldOfView fov = place_sensor(params_.sensors[k], me, params_.cos_half_aperture);
-    float d = kNothingSeen;
-    if (wall_inner <= 0.0f || norm2(fov.origin) >= wall_inner * wall_inner) {
-      d = wall_distance(fov, radius, range);
-    }
+    float d = wall_distance(fov, radius, range); // culls by the same squared distance first
     // body_distance() culls by squared distance before any other arithmetic.
     grid_.for_each_near(fov.origin, range + params_.body_radius_mm, [&](std::uint32_t j) {
       if (j != robot) {
         d = std::min(d, body_distance(fov, poses_[j].position_mm, params_.body_radius_mm, range));
       }
     });
-    // Drawn for every sensor, seen or not, so that sensor k always takes the k-th draw.
-    const float z = rng.normal();
+    // Drawn for every sensor, seen or not, so that sensor k always takes the k-th draw. A
+    // reading of 0 stays 0 whatever the draw (z is finite): skip its log and cos.
     const float raw = table.raw_at(d) * gains_[robot].sensor;
+    if (raw == 0.0f) {
+      rng.skip_normal();
+      continue; // out[k] is 0
+    }
+    const float z = rng.normal();
     const float noisy = raw + table.noise_at(d) * raw * params_.sensor_noise_scale * z;
-    out[k] = static_cast<std::uint16_t>(std::lround(std::clamp(noisy, 0.0f, kRawFullScale)));
+    out[k] = static_cast<std::uint16_t>(std::lround(std::clamp(noisy, 0.0f, epuck::kRawFullScale)));
   }
   return out;
 }

@@ -19,8 +19,6 @@
 
 namespace adea::sim {
 
-inline constexpr float kRawFullScale = 4095.0f; // the proximity sensors' 12-bit converter
-
 // proto::WorldConfig validated and compiled into the numbers the tick reads.
 struct WorldParams {
   float arena_radius_mm = 300.0f;
