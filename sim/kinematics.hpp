@@ -28,9 +28,9 @@ template <class T> struct ArcTerms {
 template <class T> ArcTerms<T> arc_series(T phi) {
   const T p2 = phi * phi;
   const T sinc = 1.0f - p2 * (1.0f / 6 - p2 * (1.0f / 120 - p2 * (1.0f / 5040)));
-  return {1.0f - p2 * (1.0f / 2 - p2 * (1.0f / 24 - p2 * (1.0f / 720 - p2 * (1.0f / 40320)))),
-          phi * sinc, sinc,
-          phi * (1.0f / 2 - p2 * (1.0f / 24 - p2 * (1.0f / 720 - p2 * (1.0f / 40320))))};
+  // (1 - cos phi) / phi^2, which gives both cos phi and versinc.
+  const T versine_ratio = 1.0f / 2 - p2 * (1.0f / 24 - p2 * (1.0f / 720 - p2 * (1.0f / 40320)));
+  return {1.0f - p2 * versine_ratio, phi * sinc, sinc, phi * versine_ratio};
 }
 
 // Moves `pose` for `dt_s` seconds with left and right wheel speeds (mm/s) held constant: along a
