@@ -50,25 +50,20 @@ Runtime& Context::runtime() const {
 
 void Context::send(const ActorRef& to, MessagePtr body) {
   cell_.runtime().post(to.cell().get(),
-                       Envelope{EnvelopeKind::user, 0, &cell_, std::move(body), {}, {}}, &cell_);
+                       Envelope{EnvelopeKind::user, 0, &cell_, std::move(body), {}, {}});
 }
 
 void Context::request_erased(const ActorRef& to, MessagePtr question, Duration timeout,
                              AnswerFn fn) {
   const std::uint64_t id = cell_.next_request_++;
   const TimerId timer = cell_.add_timer(timeout, Duration::zero(), [id](Context& ctx) {
-    auto& requests = ctx.cell_.requests_;
-    auto it = requests.find(id);
-    if (it != requests.end()) {
-      AnswerFn on_answer = std::move(it->second.on_answer);
-      requests.erase(it);
-      on_answer(nullptr, ctx);
+    if (auto on_answer = ctx.cell_.take_request(id)) {
+      (*on_answer)(nullptr, ctx); // timed out
     }
   });
   cell_.requests_.emplace(id, ActorCell::OpenRequest{std::move(fn), timer});
   cell_.runtime().post(to.cell().get(),
-                       Envelope{EnvelopeKind::request, id, &cell_, std::move(question), {}, {}},
-                       &cell_);
+                       Envelope{EnvelopeKind::request, id, &cell_, std::move(question), {}, {}});
 }
 
 void Context::reply(MessagePtr body) {
@@ -78,8 +73,7 @@ void Context::reply(MessagePtr body) {
                            "request from an actor");
   }
   cell_.runtime().post(
-      current_->from, Envelope{EnvelopeKind::reply, current_->tag, &cell_, std::move(body), {}, {}},
-      &cell_);
+      current_->from, Envelope{EnvelopeKind::reply, current_->tag, &cell_, std::move(body), {}, {}});
 }
 
 TimerId Context::after(Duration delay, std::function<void(Context&)> fire) {

@@ -69,13 +69,6 @@ void ActorCell::run() {
   finish();
 }
 
-bool ActorCell::guarded(const std::function<bool()>& body) {
-  try {
-    return body();
-  } catch (...) {
-    return on_failure(std::current_exception());
-  }
-}
 
 bool ActorCell::handle(Envelope& e) {
   runtime_.trace_receive(*this, e);
@@ -138,19 +131,27 @@ void ActorCell::on_timer(TimerId id) {
   }
 }
 
-void ActorCell::on_answer(std::uint64_t request, MessagePtr answer) {
+std::optional<Context::AnswerFn> ActorCell::take_request(std::uint64_t request) {
   auto it = requests_.find(request);
   if (it == requests_.end()) {
+    return std::nullopt;
+  }
+  Context::AnswerFn fn = std::move(it->second.on_answer);
+  cancel_timer(it->second.timeout); // nothing to cancel when called from the timeout itself
+  requests_.erase(it);
+  return fn;
+}
+
+void ActorCell::on_answer(std::uint64_t request, MessagePtr answer) {
+  auto fn = take_request(request);
+  if (!fn) {
     runtime_.counters_.late_replies.fetch_add(1, std::memory_order_relaxed);
     return;
   }
-  Context::AnswerFn fn = std::move(it->second.on_answer);
-  cancel_timer(it->second.timeout);
-  requests_.erase(it);
   if (!answer) {
     throw std::logic_error("empty reply");
   }
-  fn(std::move(answer), ctx_);
+  (*fn)(std::move(answer), ctx_);
 }
 
 void ActorCell::on_child_failed(FailureReport& report) {
@@ -194,8 +195,8 @@ Directive ActorCell::decide(const std::exception_ptr& error) {
   }
   auto report = std::make_shared<FailureReport>();
   report->failure = failure;
-  Envelope e{EnvelopeKind::child_failed, 0, this, nullptr, error, report};
-  if (!runtime_.post(parent_, std::move(e), this)) {
+  Envelope e{EnvelopeKind::child_failed, 0, this, nullptr, {}, report}; // the error is in report
+  if (!runtime_.post(parent_, std::move(e))) {
     return Directive::stop; // the parent is gone: nobody can take responsibility
   }
   return report->wait(); // parks this fiber until the parent has decided
@@ -244,7 +245,7 @@ void ActorCell::stop(StopMode mode) {
     runtime_.message_done(); // already stopping or stopped
   }
   if (mode == StopMode::drain) {
-    runtime_.post(this, Envelope{EnvelopeKind::stop, 0, nullptr, nullptr, {}, {}}, nullptr);
+    runtime_.post(this, Envelope{EnvelopeKind::stop, 0, nullptr, nullptr, {}, {}});
   } else {
     runtime_.dropped(*this, mailbox_.close(), "stopped");
   }
@@ -260,8 +261,7 @@ TimerId ActorCell::add_timer(Duration delay, Duration period, std::function<void
 TimerHandle ActorCell::arm(TimerId id, Time due) {
   return runtime_.clock_->schedule(due, [weak = weak_from_this(), id] {
     if (auto cell = weak.lock()) {
-      cell->runtime_.post(cell.get(), Envelope{EnvelopeKind::timer, id, nullptr, nullptr, {}, {}},
-                          nullptr);
+      cell->runtime_.post(cell.get(), Envelope{EnvelopeKind::timer, id, nullptr, nullptr, {}, {}});
     }
   });
 }

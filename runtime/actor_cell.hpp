@@ -12,6 +12,7 @@
 #include <atomic>
 #include <map>
 #include <mutex>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -65,11 +66,22 @@ private:
     TimerId timeout;
   };
 
-  bool guarded(const std::function<bool()>& body);
+  // body(), with an exception from it turned into on_failure()'s answer. A template: it wraps
+  // every message handled.
+  template <class Body> bool guarded(Body&& body) {
+    try {
+      return body();
+    } catch (...) {
+      return on_failure(std::current_exception());
+    }
+  }
   bool handle(Envelope& e); // false: the actor stops
   void dispatch(Envelope& e);
   void on_timer(TimerId id);
   void on_answer(std::uint64_t request, MessagePtr answer);
+  // The open request's callback, taken out with its timeout cancelled; empty if it is closed
+  // (answered, or timed out).
+  std::optional<Context::AnswerFn> take_request(std::uint64_t request);
   void on_child_failed(FailureReport& report);
   bool on_failure(std::exception_ptr error);
   Directive decide(const std::exception_ptr& error);

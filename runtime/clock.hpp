@@ -21,6 +21,8 @@ public:
   virtual void cancel(TimerHandle handle) = 0;
   // Timers scheduled and not yet fired or cancelled.
   virtual std::size_t pending_timers() const = 0;
+  // Stops the clock's own threads, if it has any (the real clock's timer thread).
+  virtual void shutdown() {}
 };
 
 } // namespace adea::runtime

@@ -20,7 +20,6 @@ Mailbox::Push Mailbox::push(Envelope&& e, Envelope* evicted) {
       if (oldest != queue_.end()) {
         *evicted = std::move(*oldest);
         queue_.erase(oldest);
-        ++dropped_oldest_;
         result = Push::accepted_dropped_oldest;
       }
     }
@@ -36,20 +35,6 @@ Mailbox::Push Mailbox::push(Envelope&& e, Envelope* evicted) {
     not_empty_.notify_one();
   }
   return result;
-}
-
-std::optional<Envelope> Mailbox::pop() {
-  std::unique_lock lock(mutex_);
-  not_empty_.wait(lock, [&] { return closed_ || !queue_.empty(); });
-  if (queue_.empty()) {
-    return std::nullopt;
-  }
-  Envelope e = std::move(queue_.front());
-  queue_.pop_front();
-  if (blocked_senders_ != 0) {
-    not_full_.notify_one();
-  }
-  return e;
 }
 
 bool Mailbox::pop_batch(std::deque<Envelope>& out) {
@@ -78,16 +63,6 @@ std::deque<Envelope> Mailbox::close() {
   not_empty_.notify_all();
   not_full_.notify_all();
   return pending;
-}
-
-std::size_t Mailbox::dropped_oldest() const {
-  std::lock_guard lock(mutex_);
-  return dropped_oldest_;
-}
-
-std::size_t Mailbox::size() const {
-  std::lock_guard lock(mutex_);
-  return queue_.size();
 }
 
 } // namespace adea::runtime

@@ -8,7 +8,6 @@
 
 #include <cstddef>
 #include <deque>
-#include <optional>
 
 namespace adea::runtime {
 
@@ -30,17 +29,12 @@ public:
   // Queues a message. For a full mailbox: blocks (block_sender) or evicts the oldest user
   // message into *evicted (drop_oldest). System envelopes ignore the capacity.
   Push push(Envelope&& e, Envelope* evicted);
-  // Waits for the next envelope; empty once the mailbox is closed.
-  std::optional<Envelope> pop();
   // Waits, then moves into `out` (empty) everything queued, or one envelope if the mailbox is
   // bounded (so the capacity keeps its meaning). One lock for a whole burst: the hot path.
   // False once the mailbox is closed.
   bool pop_batch(std::deque<Envelope>& out);
   // Refuses further pushes, wakes blocked senders, and hands back what was still queued.
   std::deque<Envelope> close();
-
-  std::size_t dropped_oldest() const;
-  std::size_t size() const;
 
 private:
   bool full() const { return options_.capacity != 0 && queue_.size() >= options_.capacity; }
@@ -50,7 +44,6 @@ private:
   FiberCondition not_empty_;
   FiberCondition not_full_;
   std::deque<Envelope> queue_;
-  std::size_t dropped_oldest_ = 0;
   std::size_t blocked_senders_ = 0;
   bool closed_ = false;
 };

@@ -26,7 +26,7 @@ public:
   void cancel(TimerHandle handle) override;
   std::size_t pending_timers() const override { return pending_.load(); }
   // Cancels every timer and joins the timer thread; later timers never fire. Idempotent.
-  void shutdown();
+  void shutdown() override;
 
 private:
   const std::chrono::steady_clock::time_point start_;

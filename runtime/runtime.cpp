@@ -107,24 +107,28 @@ void Runtime::send(const ActorRef& to, MessagePtr body) {
   if (vclock_ && !static_cast<LocalFiberHost&>(*host_).on_owner_thread()) {
     throw std::logic_error("virtual clock: send from outside only on the thread that runs it");
   }
-  post(to.cell().get(), Envelope{EnvelopeKind::user, 0, nullptr, std::move(body), {}, {}}, nullptr);
+  post(to.cell().get(), Envelope{EnvelopeKind::user, 0, nullptr, std::move(body), {}, {}});
 }
 
-bool Runtime::post(ActorCell* to, Envelope&& e, const ActorCell* from) {
+TraceEvent Runtime::trace_event(const ActorCell& to, const Envelope& e) const {
+  return TraceEvent{now(),     e.from ? e.from->id() : 0, to.id(),
+                    e.from ? std::string_view(e.from->name()) : "outside",
+                    to.name(), type_of(e)};
+}
+
+bool Runtime::post(ActorCell* to, Envelope&& e) {
   if (!to) {
     throw std::invalid_argument("send to an empty ActorRef");
   }
   const bool system = is_system(e.kind);
   if (!system) {
-    if (from != nullptr) {
-      from->count_sent();
+    if (e.from != nullptr) {
+      e.from->count_sent();
     } else {
       counters_.sent.fetch_add(1, std::memory_order_relaxed);
     }
     if (options_.tracer != nullptr) {
-      options_.tracer->on_send(TraceEvent{now(), from ? from->id() : 0, to->id(),
-                                          from ? std::string_view(from->name()) : "outside",
-                                          to->name(), type_of(e)});
+      options_.tracer->on_send(trace_event(*to, e));
     }
   }
   busy_.fetch_add(1, std::memory_order_acq_rel);
@@ -141,10 +145,7 @@ bool Runtime::post(ActorCell* to, Envelope&& e, const ActorCell* from) {
       e.failure->decide(Directive::stop);
     }
     if (options_.tracer != nullptr) {
-      options_.tracer->on_dropped(TraceEvent{now(), from ? from->id() : 0, to->id(),
-                                             from ? std::string_view(from->name()) : "outside",
-                                             to->name(), type_of(e)},
-                                  "dead letter");
+      options_.tracer->on_dropped(trace_event(*to, e), "dead letter");
     }
     return false;
   }
@@ -153,11 +154,7 @@ bool Runtime::post(ActorCell* to, Envelope&& e, const ActorCell* from) {
     counters_.dropped_overflow.fetch_add(1, std::memory_order_relaxed);
     to->count_dropped_overflow();
     if (options_.tracer != nullptr) {
-      options_.tracer->on_dropped(
-          TraceEvent{now(), evicted.from ? evicted.from->id() : 0, to->id(),
-                     evicted.from ? std::string_view(evicted.from->name()) : "outside", to->name(),
-                     type_of(evicted)},
-          "overflow: oldest dropped");
+      options_.tracer->on_dropped(trace_event(*to, evicted), "overflow: oldest dropped");
     }
   }
   return true;
@@ -177,10 +174,7 @@ void Runtime::dropped(ActorCell& cell, std::deque<Envelope>&& envelopes, std::st
     }
     ++messages;
     if (options_.tracer != nullptr) {
-      options_.tracer->on_dropped(TraceEvent{now(), e.from ? e.from->id() : 0, cell.id(),
-                                             e.from ? std::string_view(e.from->name()) : "outside",
-                                             cell.name(), type_of(e)},
-                                  reason);
+      options_.tracer->on_dropped(trace_event(cell, e), reason);
     }
   }
   busy_.fetch_sub(static_cast<std::int64_t>(envelopes.size()), std::memory_order_acq_rel);
@@ -190,9 +184,7 @@ void Runtime::dropped(ActorCell& cell, std::deque<Envelope>&& envelopes, std::st
 
 void Runtime::trace_receive(const ActorCell& to, const Envelope& e) const {
   if (options_.tracer != nullptr) {
-    options_.tracer->on_receive(TraceEvent{now(), e.from ? e.from->id() : 0, to.id(),
-                                           e.from ? std::string_view(e.from->name()) : "outside",
-                                           to.name(), type_of(e)});
+    options_.tracer->on_receive(trace_event(to, e));
   }
 }
 
@@ -229,28 +221,25 @@ void Runtime::submit_job(const CellPtr& cell, Job job) {
     throw std::invalid_argument("submit(): a job needs work");
   }
   jobs_running_.fetch_add(1);
-  std::weak_ptr<ActorCell> weak = cell;
+  // The result goes to the submitting actor as if it had sent it to itself.
+  const auto deliver = [this, weak = std::weak_ptr<ActorCell>(cell)](std::shared_ptr<Envelope> e) {
+    if (auto target = weak.lock()) {
+      e->from = target.get();
+      post(target.get(), std::move(*e));
+    }
+  };
   if (vclock_) {
     const VirtualClock::JobTicket ticket = vclock_->begin_job(job.min_cost);
-    jobs_->post([this, weak, ticket, job = std::move(job)]() mutable {
+    jobs_->post([this, deliver, ticket, job = std::move(job)]() mutable {
       auto [e, cost] = compute(job);
       // Delivered by the event loop at submit + cost, in (time, seq) order: which host thread
       // finished first does not matter.
-      vclock_->finish_job(ticket, cost, [this, weak, e = std::move(e)] {
-        if (auto target = weak.lock()) {
-          e->from = target.get();
-          post(target.get(), std::move(*e), target.get());
-        }
-      });
+      vclock_->finish_job(ticket, cost, [deliver, e = std::move(e)] { deliver(e); });
       jobs_running_.fetch_sub(1);
     });
   } else {
-    jobs_->post([this, weak, job = std::move(job)]() mutable {
-      auto [e, cost] = compute(job);
-      if (auto target = weak.lock()) {
-        e->from = target.get();
-        post(target.get(), std::move(*e), target.get());
-      }
+    jobs_->post([this, deliver, job = std::move(job)]() mutable {
+      deliver(compute(job).first);
       jobs_running_.fetch_sub(1);
     });
   }
@@ -395,9 +384,7 @@ void Runtime::shutdown(StopMode mode) {
   }
   host_->join_all();
   jobs_.reset(); // waits for the jobs still computing; their results become dead letters
-  if (!vclock_) {
-    static_cast<RealClock&>(*clock_).shutdown();
-  }
+  clock_->shutdown();
   std::lock_guard lock(cells_mutex_);
   for (auto& [id, cell] : cells_) { // keep their counts past the cells
     counters_.sent += cell->sent();

@@ -83,7 +83,9 @@ private:
   ActorRef spawn_cell(std::string name, Factory factory, SpawnOptions options, ActorCell* parent);
   // Queues an envelope for `to` with the accounting and tracing every delivery needs. Returns
   // false for a dead letter.
-  bool post(ActorCell* to, Envelope&& e, const ActorCell* from);
+  // Queues `e` (sent by e.from, null from outside) in `to`'s mailbox. False if it is closed.
+  bool post(ActorCell* to, Envelope&& e);
+  TraceEvent trace_event(const ActorCell& to, const Envelope& e) const;
   void message_done(std::int64_t n = 1) {
     if (n != 0) {
       busy_.fetch_sub(n, std::memory_order_acq_rel);
