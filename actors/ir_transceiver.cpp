@@ -85,17 +85,21 @@ void IrTransceiver::transmit_next() {
 
 void IrTransceiver::receive(runtime::Context& ctx) {
   received_.clear();
-  config_.link->receive(received_);
+  config_.link->receive(received_); // drained even when unheard, so that nothing piles up
+  if (!instantiated_) {
+    return; // before the first instantiation nothing is collected
+  }
+  const double now_s = runtime::to_seconds(ctx.now());
   for (const auto& p : received_) {
-    // Before the first instantiation nothing is collected; a malformed gene is noise.
-    if (!instantiated_ || p.index() >= static_cast<std::uint32_t>(sim::kGenomeLength) ||
+    // A malformed gene is noise.
+    if (p.index() >= static_cast<std::uint32_t>(sim::kGenomeLength) ||
         !(std::fabs(p.value()) <= 1.0f)) {
       continue;
     }
     collected_.hear(p.index(), p.value());
     if (config_.recorder) {
       proto::Reception r;
-      r.set_t_s(runtime::to_seconds(ctx.now()));
+      r.set_t_s(now_s);
       r.set_sender(p.sender());
       r.set_receiver(config_.robot);
       r.set_gene_index(p.index());

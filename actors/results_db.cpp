@@ -1,12 +1,14 @@
 #include "actors/results_db.hpp"
 
-#include <charconv>
 #include <filesystem>
 #include <stdexcept>
 #include <system_error>
 #include <utility>
 
 #include <sqlite3.h>
+
+#include "actors/sqlite_util.hpp"
+#include "sim/controller.hpp"
 
 namespace adea::actors {
 
@@ -76,36 +78,13 @@ CREATE TABLE IF NOT EXISTS runs (
 // Tables keyed by run, in the order delete_run empties them.
 constexpr const char* kRunTables[] = {"generations", "evaluations", "receptions", "injections"};
 
-struct StmtDeleter {
-  void operator()(sqlite3_stmt* s) const { sqlite3_finalize(s); }
-};
-using Stmt = std::unique_ptr<sqlite3_stmt, StmtDeleter>;
-
-std::int64_t i64(std::uint64_t v) {
-  if (v > static_cast<std::uint64_t>(INT64_MAX)) {
-    throw std::out_of_range("results database: integer " + std::to_string(v) +
-                            " exceeds SQLite's INTEGER range");
-  }
-  return static_cast<std::int64_t>(v);
-}
+using sqlite::i64;
+using sqlite::Stmt;
 
 } // namespace
 
 std::string format_genome(const proto::GenomeMsg& genome) {
-  std::string out;
-  out.reserve(static_cast<std::size_t>(genome.genes_size()) * 12);
-  char buf[32];
-  for (int i = 0; i < genome.genes_size(); ++i) {
-    if (i) {
-      out += ',';
-    }
-    // general + precision 9 is printf's %.9g in the C locale: 9 significant digits round-trip
-    // any float exactly, and no locale can turn the point into a comma.
-    const auto r =
-        std::to_chars(buf, buf + sizeof buf, genome.genes(i), std::chars_format::general, 9);
-    out.append(buf, r.ptr);
-  }
-  return out;
+  return sim::format_genome({genome.genes().data(), static_cast<std::size_t>(genome.genes_size())});
 }
 
 struct ResultsDb::Statements {

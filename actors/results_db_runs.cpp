@@ -5,24 +5,15 @@
 #include <stdexcept>
 
 #include "actors/results_db.hpp"
+#include "actors/sqlite_util.hpp"
 
 namespace adea::actors {
 
 namespace {
 
-struct StmtDeleter {
-  void operator()(sqlite3_stmt* s) const { sqlite3_finalize(s); }
-};
-using Stmt = std::unique_ptr<sqlite3_stmt, StmtDeleter>;
-
-std::string column_text(sqlite3_stmt* s, int i) {
-  const auto* t = reinterpret_cast<const char*>(sqlite3_column_text(s, i));
-  return t ? std::string(t, static_cast<std::size_t>(sqlite3_column_bytes(s, i))) : std::string();
-}
-
-void bind_text(sqlite3_stmt* s, int i, const std::string& v) {
-  sqlite3_bind_text(s, i, v.data(), static_cast<int>(v.size()), SQLITE_TRANSIENT);
-}
+using sqlite::bind_text;
+using sqlite::column_text;
+using sqlite::Stmt;
 
 // The swarm tables' columns, `run` first: what import_run copies.
 constexpr const char* kCopies[] = {

@@ -16,7 +16,7 @@ void IrMedium::transmitted(std::uint32_t sender, const hal::TimedPacket& packet)
   InFlight f{packet.sent_at_s, packet.sent_at_s + air_time_s_, sender, next_number_++,
              packet.packet};
   f.packet.set_sender(sender);
-  recent_[sender].push_back(f);
+  recent_[sender].push_back({f.start_s, f.end_s});
   // Ordered by (end, number): one sender's packets come in time order, but a tick gathers
   // several senders' packets robot by robot.
   const auto at = std::upper_bound(
@@ -24,6 +24,16 @@ void IrMedium::transmitted(std::uint32_t sender, const hal::TimedPacket& packet)
         return a.end_s < b.end_s || (a.end_s == b.end_s && a.number < b.number);
       });
   in_flight_.insert(at, std::move(f));
+}
+
+void IrMedium::collect(const std::vector<std::shared_ptr<hal::VirtualPort>>& ports) {
+  for (std::uint32_t i = 0; i < ports.size(); ++i) {
+    sent_.clear();
+    ports[i]->take_transmitted(sent_);
+    for (const auto& p : sent_) {
+      transmitted(i, p);
+    }
+  }
 }
 
 bool IrMedium::transmitting(std::uint32_t robot, double at_s) const {
@@ -77,26 +87,29 @@ void WorldActor::started(runtime::Context& ctx) {
   ctx.every(runtime::from_seconds(config_.params.tick_s), [this](runtime::Context& c) { tick(c); });
 }
 
-void WorldActor::tick(runtime::Context& ctx) {
-  for (std::uint32_t i = 0; i < config_.robots; ++i) {
-    const auto c = config_.ports[i]->command();
-    commands_[i] = {c.left_steps_s(), c.right_steps_s()};
+void read_commands(const std::vector<std::shared_ptr<hal::VirtualPort>>& ports,
+                   std::vector<sim::WheelSpeeds>& commands) {
+  for (std::size_t i = 0; i < ports.size(); ++i) {
+    const auto c = ports[i]->command();
+    commands[i] = {c.left_steps_s(), c.right_steps_s()};
   }
+}
+
+proto::SensorFrame sense_frame(const sim::WorldPhysics& world, std::uint32_t robot) {
+  const auto raw = world.sense(robot);
+  proto::SensorFrame frame;
+  frame.mutable_proximity()->Add(raw.begin(), raw.end());
+  frame.set_sequence(world.tick());
+  return frame;
+}
+
+void WorldActor::tick(runtime::Context& ctx) {
+  read_commands(config_.ports, commands_);
   physics_.step(commands_);
   for (std::uint32_t i = 0; i < config_.robots; ++i) {
-    const auto raw = physics_.sense(i);
-    proto::SensorFrame frame;
-    frame.mutable_proximity()->Add(raw.begin(), raw.end());
-    frame.set_sequence(physics_.tick());
-    config_.ports[i]->publish_frame(std::move(frame));
+    config_.ports[i]->publish_frame(sense_frame(physics_, i));
   }
-  for (std::uint32_t i = 0; i < config_.robots; ++i) {
-    sent_.clear();
-    config_.ports[i]->take_transmitted(sent_);
-    for (const auto& p : sent_) {
-      medium_.transmitted(i, p);
-    }
-  }
+  medium_.collect(config_.ports);
   medium_.deliver(runtime::to_seconds(ctx.now()), physics_, config_.ports);
 }
 

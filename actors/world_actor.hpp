@@ -31,6 +31,8 @@ class IrMedium {
 public:
   IrMedium(const sim::WorldParams& params, std::uint64_t seed, std::uint32_t robots);
   void transmitted(std::uint32_t sender, const hal::TimedPacket& packet);
+  // Puts on the air what every robot has transmitted through its port since the last call.
+  void collect(const std::vector<std::shared_ptr<hal::VirtualPort>>& ports);
   // Delivers every packet whose air time has ended by `now_s`, by the bodies' current positions.
   void deliver(double now_s, const sim::WorldPhysics& world,
                const std::vector<std::shared_ptr<hal::VirtualPort>>& ports);
@@ -52,11 +54,22 @@ private:
   float loss_;
   std::uint64_t seed_;
   std::deque<InFlight> in_flight_;           // ordered by (end, number)
-  std::vector<std::deque<InFlight>> recent_; // per robot: its packets still on air or just off
+  struct AirTime {
+    double start_s, end_s;
+  };
+  std::vector<std::deque<AirTime>> recent_; // per robot: its packets still on air or just off
   std::uint64_t next_number_ = 0;
   std::uint64_t delivered_ = 0, lost_ = 0, deaf_ = 0;
   std::vector<std::uint32_t> neighbours_;
+  std::vector<hal::TimedPacket> sent_; // collect()'s scratch
 };
+
+// What the world's tick does in the in-process world actor and in the TCP world server alike.
+// The wheel speeds each robot last sent through its port, into `commands` (one per port).
+void read_commands(const std::vector<std::shared_ptr<hal::VirtualPort>>& ports,
+                   std::vector<sim::WheelSpeeds>& commands);
+// Robot `robot`'s sensor frame at the world's current tick.
+proto::SensorFrame sense_frame(const sim::WorldPhysics& world, std::uint32_t robot);
 
 class WorldActor : public runtime::Actor {
 public:
@@ -72,7 +85,6 @@ private:
   sim::WorldPhysics physics_;
   IrMedium medium_;
   std::vector<sim::WheelSpeeds> commands_;
-  std::vector<hal::TimedPacket> sent_;
 };
 
 } // namespace adea::actors

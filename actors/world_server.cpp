@@ -134,21 +134,12 @@ void WorldServer::schedule_tick() {
 }
 
 void WorldServer::tick() {
-  // WorldActor::tick's order (drive, sense, collect transmissions, deliver), on world time.
-  for (std::uint32_t i = 0; i < config_.robots; ++i) {
-    const auto c = ports_[i]->command();
-    commands_[i] = {c.left_steps_s(), c.right_steps_s()};
-  }
+  // WorldActor::tick's steps (drive, collect transmissions, deliver, sense), on world time. Sensing
+  // reads only the bodies, so it may come after the IR delivery here.
+  read_commands(ports_, commands_);
   physics_.step(commands_);
-  const double now_s = static_cast<double>(physics_.tick()) * config_.params.tick_s;
-  for (std::uint32_t i = 0; i < config_.robots; ++i) {
-    sent_.clear();
-    ports_[i]->take_transmitted(sent_);
-    for (const auto& p : sent_) {
-      medium_.transmitted(i, p);
-    }
-  }
-  medium_.deliver(now_s, physics_, ports_);
+  medium_.collect(ports_);
+  medium_.deliver(now_s(), physics_, ports_);
   for (std::uint32_t i = 0; i < config_.robots; ++i) {
     heard_.clear();
     ports_[i]->take_received(heard_); // an unconnected body's genes are heard by no one
@@ -157,9 +148,7 @@ void WorldServer::tick() {
       continue;
     }
     proto::WorldToRobot frame;
-    const auto raw = physics_.sense(i);
-    frame.mutable_frame()->mutable_proximity()->Add(raw.begin(), raw.end());
-    frame.mutable_frame()->set_sequence(physics_.tick());
+    *frame.mutable_frame() = sense_frame(physics_, i);
     send(c, frame);
     for (const auto& p : heard_) {
       proto::WorldToRobot m;
@@ -244,8 +233,7 @@ void WorldServer::handle(const std::shared_ptr<Connection>& c, const proto::Robo
     port->exchange(m.motor());
     return;
   case proto::RobotToWorld::kIrSend: {
-    const double now_s = static_cast<double>(physics_.tick()) * config_.params.tick_s;
-    port->transmit(now_s, m.ir_send());
+    port->transmit(now_s(), m.ir_send());
     return;
   }
   case proto::RobotToWorld::kHello:

@@ -65,6 +65,8 @@ private:
   void accept();
   void schedule_tick();
   void tick();
+  // World time: the ticks run so far.
+  double now_s() const { return static_cast<double>(physics_.tick()) * config_.params.tick_s; }
   void read(const std::shared_ptr<Connection>& c);
   void handle(const std::shared_ptr<Connection>& c, const proto::RobotToWorld& m);
   void send(const std::shared_ptr<Connection>& c, const google::protobuf::Message& m);
@@ -86,7 +88,6 @@ private:
   std::vector<std::shared_ptr<hal::VirtualPort>> ports_; // one slot per body
   std::vector<std::shared_ptr<Connection>> owner_;       // the connection driving each body
   std::vector<sim::WheelSpeeds> commands_;
-  std::vector<hal::TimedPacket> sent_;
   std::vector<proto::GenePacket> heard_;
 
   std::atomic<std::uint64_t> ticks_{0};

@@ -2,6 +2,8 @@
 
 #include <stdexcept>
 
+#include "hal/drain.hpp"
+
 namespace adea::hal {
 
 SpidevBackend::SpidevBackend(std::unique_ptr<SpiDevice> device, std::size_t tx_queue)
@@ -65,8 +67,7 @@ void SpidevBackend::send(const proto::GenePacket& packet) {
 
 void SpidevBackend::receive(std::vector<proto::GenePacket>& out) {
   std::lock_guard lock(mutex_);
-  out.insert(out.end(), rx_.begin(), rx_.end());
-  rx_.clear();
+  drain(rx_, out);
 }
 
 std::uint64_t SpidevBackend::bad_crc_frames() const {

@@ -10,6 +10,7 @@
 #include <stdexcept>
 
 #include "adea/wire.pb.h"
+#include "hal/drain.hpp"
 
 namespace adea::hal {
 
@@ -133,8 +134,7 @@ void TcpBackend::send(const proto::GenePacket& packet) {
 
 void TcpBackend::receive(std::vector<proto::GenePacket>& out) {
   std::lock_guard lock(mutex_);
-  out.insert(out.end(), rx_.begin(), rx_.end());
-  rx_.clear();
+  drain(rx_, out);
 }
 
 void TcpBackend::write(const google::protobuf::Message& message) {

@@ -1,5 +1,7 @@
 #include "hal/virtual_port.hpp"
 
+#include "hal/drain.hpp"
+
 namespace adea::hal {
 
 proto::SensorFrame VirtualPort::exchange(const proto::MotorCommand& command) {
@@ -15,8 +17,7 @@ void VirtualPort::transmit(double now_s, const proto::GenePacket& packet) {
 
 void VirtualPort::take_received(std::vector<proto::GenePacket>& out) {
   std::lock_guard lock(mutex_);
-  out.insert(out.end(), inbox_.begin(), inbox_.end());
-  inbox_.clear();
+  drain(inbox_, out);
 }
 
 proto::MotorCommand VirtualPort::command() const {
@@ -31,8 +32,7 @@ void VirtualPort::publish_frame(proto::SensorFrame frame) {
 
 void VirtualPort::take_transmitted(std::vector<TimedPacket>& out) {
   std::lock_guard lock(mutex_);
-  out.insert(out.end(), outbox_.begin(), outbox_.end());
-  outbox_.clear();
+  drain(outbox_, out);
 }
 
 void VirtualPort::deliver(const proto::GenePacket& packet) {

@@ -1,7 +1,7 @@
 #include "sim/controller.hpp"
 
+#include <charconv>
 #include <cmath>
-#include <cstdio>
 
 #include "sim/config_error.hpp"
 
@@ -16,13 +16,18 @@ void check_genome(const Genome& genome) {
   }
 }
 
-std::string format_genome(const Genome& genome) {
+std::string format_genome(std::span<const float> weights) {
   std::string out;
+  out.reserve(weights.size() * 12);
   char buf[32];
-  for (int i = 0; i < kGenomeLength; ++i) {
-    // 9 significant digits round-trip any float exactly.
-    std::snprintf(buf, sizeof buf, "%s%.9g", i ? "," : "", static_cast<double>(genome[i]));
-    out += buf;
+  for (std::size_t i = 0; i < weights.size(); ++i) {
+    if (i) {
+      out += ',';
+    }
+    // general + precision 9 is printf's %.9g in the C locale: 9 significant digits round-trip
+    // any float exactly, and no locale can turn the point into a comma.
+    const auto r = std::to_chars(buf, buf + sizeof buf, weights[i], std::chars_format::general, 9);
+    out.append(buf, r.ptr);
   }
   return out;
 }

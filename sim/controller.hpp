@@ -6,6 +6,7 @@
 //   right = clamp(w8 h1 + w9 h2 + bias, -1, 1)
 // Outputs are fractions of the maximum wheel speed; the bias (+30 %) forces forward motion.
 #include <array>
+#include <span>
 #include <string>
 
 #include "sim/epuck.hpp"
@@ -38,7 +39,8 @@ inline WheelCommand run_controller(const Genome& w,
 // Throws ConfigError (field `genome`) unless every weight is finite and in [-1, 1].
 void check_genome(const Genome& genome);
 
-// "w1,...,w10" with full float precision, the form `adea evaluate --genome` accepts.
-std::string format_genome(const Genome& genome);
+// "w1,...,w10" with full float precision, the form `adea evaluate --genome` accepts (any number
+// of weights: the results database writes genomes this way too).
+std::string format_genome(std::span<const float> weights);
 
 } // namespace adea::sim

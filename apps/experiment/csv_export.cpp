@@ -8,6 +8,8 @@
 #include <memory>
 #include <stdexcept>
 
+#include "actors/sqlite_util.hpp"
+
 namespace adea::experiment {
 
 namespace {
@@ -15,10 +17,16 @@ namespace {
 struct DbCloser {
   void operator()(sqlite3* db) const { sqlite3_close_v2(db); }
 };
-struct StmtDeleter {
-  void operator()(sqlite3_stmt* s) const { sqlite3_finalize(s); }
-};
-using Stmt = std::unique_ptr<sqlite3_stmt, StmtDeleter>;
+using actors::sqlite::Stmt;
+
+// `v` in double quotes, its own quotes doubled: a CSV field's and SQL identifier's quoting alike.
+std::string double_quoted(const std::string& v) {
+  std::string q = "\"";
+  for (const char c : v) {
+    q += c == '"' ? std::string("\"\"") : std::string(1, c);
+  }
+  return q + "\"";
+}
 
 std::string csv_field(sqlite3_stmt* s, int i) {
   switch (sqlite3_column_type(s, i)) {
@@ -32,27 +40,12 @@ std::string csv_field(sqlite3_stmt* s, int i) {
     return std::string(buf, r.ptr);
   }
   default: {
-    const auto* t = reinterpret_cast<const char*>(sqlite3_column_text(s, i));
-    std::string v(t ? t : "", static_cast<std::size_t>(sqlite3_column_bytes(s, i)));
-    if (v.find_first_of(",\"\r\n") == std::string::npos) {
-      return v;
-    }
-    std::string q = "\"";
-    for (const char c : v) {
-      q += c == '"' ? std::string("\"\"") : std::string(1, c);
-    }
-    return q + "\"";
+    std::string v = actors::sqlite::column_text(s, i);
+    return v.find_first_of(",\"\r\n") == std::string::npos ? v : double_quoted(v);
   }
   }
 }
 
-std::string quote_identifier(const std::string& name) {
-  std::string q = "\"";
-  for (const char c : name) {
-    q += c == '"' ? std::string("\"\"") : std::string(1, c);
-  }
-  return q + "\"";
-}
 
 } // namespace
 
@@ -102,7 +95,7 @@ std::vector<ExportedTable> export_csv(const std::string& db_path, const std::str
     }
     sqlite3_stmt* s = nullptr;
     // a full scan: rowid order, the order the rows were recorded in
-    if (sqlite3_prepare_v2(raw, ("SELECT * FROM " + quote_identifier(table)).c_str(), -1, &s,
+    if (sqlite3_prepare_v2(raw, ("SELECT * FROM " + double_quoted(table)).c_str(), -1, &s,
                            nullptr) != SQLITE_OK) {
       fail("cannot read table " + table);
     }
