@@ -46,13 +46,16 @@ void validate_config(const proto::Config& config) {
   sim::make_world_params(config.world(), model.sensor_table);
 }
 
-// The base configuration with `field=value` applied, as `--set` would; errors name the sweep.
+// The base configuration with `field=value` applied, as `--set` would (then the sensor table
+// CSV it names is read, as cli::load_config does: a sweep may name another file); errors name
+// the sweep.
 proto::Config with_override(const proto::Config& base, const std::string& field,
                             const std::string& value, int sweep_index) {
   const std::string where = "sweep[" + std::to_string(sweep_index) + "] field \"" + field + "\"";
   proto::Config config = base;
   try {
     cli::apply_override(field + "=" + value, config);
+    cli::load_sensor_table_csv(config);
     validate_config(config);
   } catch (const sim::ConfigError& e) {
     throw sim::ConfigError(where, "value \"" + value + "\": " + e.what());

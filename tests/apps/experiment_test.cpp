@@ -152,6 +152,31 @@ void expect_config_error(const std::string& text, const std::string& needle) {
   }
 }
 
+// A sweep over the sensor table's CSV file runs each point on its own file's table.
+TEST(ExperimentPlan, SweepingTheSensorTableFileLoadsEachFile) {
+  const fs::path dir = fs::path(testing::TempDir()) / "adea_table_sweep";
+  fs::create_directories(dir);
+  const std::string near = (dir / "near.csv").string(), far = (dir / "far.csv").string();
+  std::ofstream(near) << "0,4000\n20,100\n";
+  std::ofstream(far) << "0,4000\n10,2000\n90,50\n";
+  // A string field's --set value is text-format, quotes included: "\"path\"".
+  const auto quoted = [](const std::string& path) { return "\"\\\"" + path + "\\\"\""; };
+  const auto plan = adea::experiment::plan_experiment(
+      kSmall + "sweep { field: \"sim.sensor_table_csv\" values: [" + quoted(near) + ", " +
+          quoted(far) + "] }",
+      "test");
+  ASSERT_EQ(plan.points.size(), 4u);
+  const auto& a = plan.points[0].config.sim();
+  const auto& b = plan.points[2].config.sim();
+  ASSERT_EQ(a.sensor_table_size(), 2);
+  EXPECT_FLOAT_EQ(a.sensor_table(1).distance_mm(), 20.0f);
+  ASSERT_EQ(b.sensor_table_size(), 3);
+  EXPECT_FLOAT_EQ(b.sensor_table(2).distance_mm(), 90.0f);
+  expect_config_error(
+      kSmall + R"(sweep { field: "sim.sensor_table_csv" values: ["\"/nonexistent.csv\""] })",
+      "sweep[0]");
+}
+
 TEST(ExperimentPlan, BadInputNamesTheField) {
   expect_config_error(kSmall + "colour: 3", "colour");
   expect_config_error("group_sizes: []", "group_sizes");
