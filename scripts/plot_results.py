@@ -93,8 +93,9 @@ def fig2(runs, best, out):
     n_runs = {g: sum(1 for r in runs if r[1] == g) for g in sizes}
     colors = plt.cm.viridis([i / max(1, len(sizes) - 1) * 0.85 for i in range(len(sizes))])
     fig, axes = plt.subplots(1, 2, figsize=(12, 4.8), sharey=True)
+    by_size = {g: curves(runs, best, g) for g in sizes}
     for g, c in zip(sizes, colors):
-        drawn, mean = curves(runs, best, g)
+        drawn, mean = by_size[g]
         band(axes[0], drawn, "%d robots (%d runs)" % (g, n_runs[g]), c)
         band(axes[1], mean, "%d robots" % g, c)
     axes[0].set_title("one robot per run, drawn at random (the paper's Fig. 2)")
@@ -111,7 +112,7 @@ def fig2(runs, best, out):
     plt.close(fig)
     print(path)
     for g in sizes:
-        drawn, mean = curves(runs, best, g)
+        drawn, mean = by_size[g]
         n = len(mean[0])
         first = mean_ci([sum(s[:5]) / 5 for s in mean]) if n >= 5 else mean_ci([s[0] for s in mean])
         last = mean_ci([s[-1] for s in mean])

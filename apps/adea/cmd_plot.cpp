@@ -96,9 +96,9 @@ int run(const cli::ParsedOptions& options) {
   // installs (a pyenv or venv python3 on PATH does not see it).
   int status = kExecFailed;
   const std::vector<std::string> pythons{"python3", "/usr/bin/python3"};
+  const std::vector<std::string> args{find_script().string(), db.string(), out};
   for (std::size_t i = 0; i < pythons.size(); ++i) {
-    status =
-        run_python(pythons[i], {find_script().string(), db.string(), out}, i + 1 < pythons.size());
+    status = run_python(pythons[i], args, i + 1 < pythons.size());
     if (status != kExecFailed && status != kNoMatplotlib) {
       break;
     }

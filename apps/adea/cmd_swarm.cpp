@@ -3,7 +3,6 @@
 
 #include <chrono>
 #include <cstdio>
-#include <map>
 
 #include "actors/swarm.hpp"
 #include "apps/adea/commands.hpp"
@@ -40,11 +39,9 @@ int run(const cli::ParsedOptions& options) {
   // Progress on a terminal only: a script reading stderr gets no carriage returns.
   const bool progress = isatty(STDERR_FILENO) != 0 && !options.has("quiet");
   const auto wall_start = std::chrono::steady_clock::now();
-  std::map<std::uint32_t, std::uint32_t> done; // robot -> generations reported
   const std::uint64_t total = static_cast<std::uint64_t>(o.robots) * o.generations;
   std::uint64_t reported = 0;
   o.on_generation = [&](const proto::GenerationReport& r) {
-    done[r.robot()] = r.generation() + 1;
     ++reported;
     if (progress) {
       const double wall =

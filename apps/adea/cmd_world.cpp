@@ -1,15 +1,11 @@
 // `adea world`: the arena as a TCP server for `adea-robot --hal tcp:...` processes.
-#include <pthread.h>
-#include <signal.h>
-
-#include <atomic>
 #include <cstdio>
 #include <cstdlib>
-#include <thread>
 
 #include "actors/world_server.hpp"
 #include "apps/adea/commands.hpp"
 #include "apps/cli/config_loader.hpp"
+#include "apps/cli/stop_signals.hpp"
 #include "hal/tcp_backend.hpp"
 #include "sim/model.hpp"
 
@@ -27,12 +23,7 @@ double parse_speed(const std::string& s) {
 }
 
 int run(const cli::ParsedOptions& options) {
-  // Signals are taken by a thread with sigwait, so the server stops as an ordinary request.
-  sigset_t set;
-  sigemptyset(&set);
-  sigaddset(&set, SIGINT);
-  sigaddset(&set, SIGTERM);
-  pthread_sigmask(SIG_BLOCK, &set, nullptr);
+  cli::StopSignals signals; // before the server's threads
 
   const auto config = cli::load_config(options.get("config"), options.all("set"));
   actors::WorldServerConfig w;
@@ -57,21 +48,11 @@ int run(const cli::ParsedOptions& options) {
   std::printf("listening %s:%u robots %u speed %g\n", w.host.c_str(), server.port(), w.robots,
               w.speed);
   std::fflush(stdout);
-  std::atomic<bool> stopping{false};
-  std::thread stopper([&] {
-    int sig = 0;
-    sigwait(&set, &sig);
-    stopping = true;
-    server.stop();
-  });
+  signals.watch([&server] { server.stop(); });
   server.run();
   std::fprintf(stderr, "adea world: stopped after %llu ticks, %llu connections closed for errors\n",
                static_cast<unsigned long long>(server.ticks()),
                static_cast<unsigned long long>(server.closed_for_errors()));
-  if (!stopping) { // run() ended on its own: wake the stopper so that it can be joined
-    pthread_kill(stopper.native_handle(), SIGTERM);
-  }
-  stopper.join();
   return 0;
 }
 

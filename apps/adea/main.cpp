@@ -53,23 +53,6 @@ int main(int argc, char** argv) {
     print_usage(stderr);
     return 2;
   }
-  const std::string name = command->spec.name;
-  try {
-    const auto options = adea::cli::parse_options(command->spec, {args.begin() + 1, args.end()});
-    if (options.help_requested()) {
-      std::fputs(adea::cli::format_help(command->spec, "adea").c_str(), stdout);
-      return 0;
-    }
-    return command->run(options);
-  } catch (const adea::cli::UsageError& e) {
-    std::fprintf(stderr, "adea %s: %s\nsee 'adea %s --help'\n", name.c_str(), e.what(),
-                 name.c_str());
-    return 2;
-  } catch (const adea::sim::ConfigError& e) {
-    std::fprintf(stderr, "adea %s: bad configuration: %s\n", name.c_str(), e.what());
-    return 2;
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "adea %s: error: %s\n", name.c_str(), e.what());
-    return 1;
-  }
+  return adea::cli::run_command(command->spec, "adea", {args.begin() + 1, args.end()},
+                                command->run);
 }

@@ -2,7 +2,10 @@
 
 #include <algorithm>
 #include <charconv>
+#include <cstdio>
 #include <sstream>
+
+#include "sim/config_error.hpp"
 
 namespace adea::cli {
 
@@ -117,7 +120,7 @@ ParsedOptions parse_options(const CommandSpec& spec, const std::vector<std::stri
 
 std::string format_help(const CommandSpec& spec, const std::string& program) {
   std::ostringstream out;
-  out << "usage: " << program << " " << spec.name;
+  out << "usage: " << (program.empty() ? "" : program + " ") << spec.name;
   for (const auto& p : spec.positionals) {
     out << " " << p.name;
   }
@@ -149,6 +152,29 @@ std::string format_help(const CommandSpec& spec, const std::string& program) {
   }
   out << "  --help" << std::string(width > 6 ? width - 6 + 2 : 2, ' ') << "show this help\n";
   return out.str();
+}
+
+int run_command(const CommandSpec& spec, const std::string& program,
+                const std::vector<std::string>& args,
+                const std::function<int(const ParsedOptions&)>& run) {
+  const std::string who = program.empty() ? spec.name : program + " " + spec.name;
+  try {
+    const auto options = parse_options(spec, args);
+    if (options.help_requested()) {
+      std::fputs(format_help(spec, program).c_str(), stdout);
+      return 0;
+    }
+    return run(options);
+  } catch (const UsageError& e) {
+    std::fprintf(stderr, "%s: %s\nsee '%s --help'\n", who.c_str(), e.what(), who.c_str());
+    return 2;
+  } catch (const sim::ConfigError& e) {
+    std::fprintf(stderr, "%s: bad configuration: %s\n", who.c_str(), e.what());
+    return 2;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "%s: error: %s\n", who.c_str(), e.what());
+    return 1;
+  }
 }
 
 } // namespace adea::cli

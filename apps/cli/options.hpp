@@ -1,6 +1,7 @@
 #pragma once
 // Command-line options, declared once per command: the same table parses the arguments and
 // prints --help, so the help always tells the truth.
+#include <functional>
 #include <map>
 #include <optional>
 #include <stdexcept>
@@ -61,6 +62,14 @@ private:
 // Accepts "--name value", "--name=value" and switches; "--help"/"-h" anywhere.
 ParsedOptions parse_options(const CommandSpec& spec, const std::vector<std::string>& args);
 
+// "usage: <program> <name> ..." (no program: "usage: <name> ...") and every option.
 std::string format_help(const CommandSpec& spec, const std::string& program);
+
+// Parses `args` for `spec` and runs `run` with them, or prints the help for --help. Errors become
+// the messages and exit statuses every command shares: a usage error or a bad configuration 2,
+// anything else 1, each prefixed "<program> <name>: " ("<name>: " with no program).
+int run_command(const CommandSpec& spec, const std::string& program,
+                const std::vector<std::string>& args,
+                const std::function<int(const ParsedOptions&)>& run);
 
 } // namespace adea::cli

@@ -57,16 +57,6 @@ void ProgressBar::update(const Progress& p, bool force) {
   std::fflush(out_);
 }
 
-void ProgressBar::message(const std::string& line) {
-  if (drawn_) {
-    std::fprintf(out_, "\r%*s\r", static_cast<int>(width_), "");
-  }
-  std::fprintf(out_, "%s\n", line.c_str());
-  drawn_ = false;
-  width_ = 0;
-  std::fflush(out_);
-}
-
 void ProgressBar::finish() {
   if (drawn_) {
     std::fprintf(out_, "\n");

@@ -22,8 +22,6 @@ public:
   explicit ProgressBar(std::FILE* out) : out_(out) {}
   void update(const Progress& p, bool force = false);
   void finish(); // ends the line
-  // Prints a line above the bar (the bar is redrawn at the next update).
-  void message(const std::string& line);
 
 private:
   std::FILE* out_;

@@ -1,17 +1,11 @@
 // adea-robot: one robot's actor group (GA, simulation pool, SPI driver, IR transceiver) on the
 // real clock, for a physical e-puck (--hal spidev:...) or a remote world (--hal tcp:...).
 // Links no world code: the world is whatever is on the other side of the hal.
-#include <pthread.h>
-#include <signal.h>
-
 #include <google/protobuf/text_format.h>
 
-#include <atomic>
 #include <cstdio>
-#include <ctime>
 #include <exception>
 #include <string>
-#include <thread>
 #include <vector>
 
 #include "actors/recorder.hpp"
@@ -19,6 +13,7 @@
 #include "actors/robot_group.hpp"
 #include "apps/cli/config_loader.hpp"
 #include "apps/cli/options.hpp"
+#include "apps/cli/stop_signals.hpp"
 #include "apps/robot/robot_hal.hpp"
 #include "sim/config_error.hpp"
 #include "sim/model.hpp"
@@ -60,43 +55,7 @@ float positive(float v, const char* field) {
   return v;
 }
 
-// SIGINT/SIGTERM are blocked in every thread (set before any is created) and taken here, so
-// that stopping is an ordinary request to the runtime, not work done inside a signal handler.
-class StopSignals {
-public:
-  StopSignals() {
-    sigemptyset(&set_);
-    sigaddset(&set_, SIGINT);
-    sigaddset(&set_, SIGTERM);
-    pthread_sigmask(SIG_BLOCK, &set_, nullptr);
-  }
-  void watch(runtime::Runtime& rt) {
-    thread_ = std::thread([this, &rt] {
-      const timespec poll{0, 100'000'000};
-      while (!done_) {
-        const int sig = sigtimedwait(&set_, nullptr, &poll);
-        if (sig == SIGINT || sig == SIGTERM) {
-          signalled_ = sig;
-          rt.request_stop();
-          return;
-        }
-      }
-    });
-  }
-  ~StopSignals() {
-    done_ = true;
-    if (thread_.joinable()) {
-      thread_.join();
-    }
-  }
-  int signalled() const { return signalled_; }
-
-private:
-  sigset_t set_;
-  std::thread thread_;
-  std::atomic<bool> done_{false};
-  std::atomic<int> signalled_{0};
-};
+using cli::StopSignals;
 
 int run(const cli::ParsedOptions& options, StopSignals& signals) {
   const auto id = static_cast<std::uint32_t>(*options.get_int("id", 0, 1000000));
@@ -171,7 +130,7 @@ int run(const cli::ParsedOptions& options, StopSignals& signals) {
   const auto group = actors::spawn_robot_group(rt, rc);
   rt.send(group.ga, proto::StartEvolution{});
 
-  signals.watch(rt);
+  signals.watch([&rt] { rt.request_stop(); });
   rt.run_until_quiescent();
   rt.shutdown(); // no actor can drive the wheels after this
   // Motors first: the last frame the e-puck (or the world) sees says stand still.
@@ -190,24 +149,6 @@ int run(const cli::ParsedOptions& options, StopSignals& signals) {
 
 int main(int argc, char** argv) {
   StopSignals signals; // before any thread exists, so that every thread inherits the mask
-  const std::vector<std::string> args(argv + 1, argv + argc);
-  try {
-    const auto options = cli::parse_options(spec(), args);
-    if (options.help_requested()) {
-      std::string help = cli::format_help(spec(), "");
-      help.replace(0, 8, "usage: "); // format_help writes "usage: <program> <name>"
-      std::fputs(help.c_str(), stdout);
-      return 0;
-    }
-    return run(options, signals);
-  } catch (const cli::UsageError& e) {
-    std::fprintf(stderr, "adea-robot: %s\nsee 'adea-robot --help'\n", e.what());
-    return 2;
-  } catch (const sim::ConfigError& e) {
-    std::fprintf(stderr, "adea-robot: bad configuration: %s\n", e.what());
-    return 2;
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "adea-robot: error: %s\n", e.what());
-    return 1;
-  }
+  return cli::run_command(spec(), "", {argv + 1, argv + argc},
+                          [&](const cli::ParsedOptions& options) { return run(options, signals); });
 }
