@@ -32,8 +32,8 @@ run_evolution(const EvolutionOptions& options,
   });
   const auto pool = rt.spawn("sim_pool", [&] {
     // A lone robot's generation is the only work there is: one job per worker thread.
-    return std::make_unique<SimPool>(SimPoolConfig{model, params.sim_rate_steps_per_s, true,
-                                                   static_cast<int>(rt.threads())});
+    return std::make_unique<SimPool>(
+        SimPoolConfig{model, params.sim_rate_steps_per_s, true, static_cast<int>(rt.threads())});
   });
   const auto ga = rt.spawn("ga", [&] {
     return std::make_unique<GaActor>(GaActorConfig{

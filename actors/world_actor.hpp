@@ -53,7 +53,7 @@ private:
   double air_time_s_;
   float loss_;
   std::uint64_t seed_;
-  std::deque<InFlight> in_flight_;           // ordered by (end, number)
+  std::deque<InFlight> in_flight_; // ordered by (end, number)
   struct AirTime {
     double start_s, end_s;
   };

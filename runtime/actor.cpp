@@ -73,7 +73,8 @@ void Context::reply(MessagePtr body) {
                            "request from an actor");
   }
   cell_.runtime().post(
-      current_->from, Envelope{EnvelopeKind::reply, current_->tag, &cell_, std::move(body), {}, {}});
+      current_->from,
+      Envelope{EnvelopeKind::reply, current_->tag, &cell_, std::move(body), {}, {}});
 }
 
 TimerId Context::after(Duration delay, std::function<void(Context&)> fire) {

@@ -69,7 +69,6 @@ void ActorCell::run() {
   finish();
 }
 
-
 bool ActorCell::handle(Envelope& e) {
   runtime_.trace_receive(*this, e);
   ctx_.current_ = &e;

@@ -111,8 +111,8 @@ void Runtime::send(const ActorRef& to, MessagePtr body) {
 }
 
 TraceEvent Runtime::trace_event(const ActorCell& to, const Envelope& e) const {
-  return TraceEvent{now(),     e.from ? e.from->id() : 0, to.id(),
-                    e.from ? std::string_view(e.from->name()) : "outside",
+  return TraceEvent{now(),     e.from ? e.from->id() : 0,
+                    to.id(),   e.from ? std::string_view(e.from->name()) : "outside",
                     to.name(), type_of(e)};
 }
 

@@ -449,9 +449,8 @@ private:
     r.robot_b = S.robot_b[l];
     FitnessAccumulator fitness[kMaxClones];
     for (int i = 0; i < c_.n; ++i) {
-      fitness[i] = FitnessAccumulator(model_.fitness,
-                                      {S.sum_v[i][l], S.sum_dv[i][l], S.sum_p[i][l]},
-                                      S.sum_prod[i][l]);
+      fitness[i] = FitnessAccumulator(
+          model_.fitness, {S.sum_v[i][l], S.sum_dv[i][l], S.sum_p[i][l]}, S.sum_prod[i][l]);
     }
     set_outcomes(model_, fitness, r);
   }

@@ -92,8 +92,8 @@ Model make_model(const proto::SimConfig& c) {
     m.sensor_table = SensorTable(std::move(points), epuck::kRawFullScale);
   }
 
-  const SensorRing ring =
-      make_sensor_ring(c.sensor_aperture_deg(), m.body_radius_mm, epuck::kInputSensorIndex, m.sensors);
+  const SensorRing ring = make_sensor_ring(c.sensor_aperture_deg(), m.body_radius_mm,
+                                           epuck::kInputSensorIndex, m.sensors);
   m.cos_half_aperture = ring.cos_half_aperture;
   m.sensor_reach_mm = ring.apex_reach_mm + m.sensor_table.range_mm();
   return m;

@@ -204,8 +204,8 @@ int run(const cli::ParsedOptions& options) {
   // tells how many rounds the budget allows: at least 3, at most 25.
   const double first_round_s = run_round();
   samples.clear();
-  const auto rounds = static_cast<unsigned>(
-      std::clamp(seconds / std::max(first_round_s, 1e-6), 3.0, 25.0));
+  const auto rounds =
+      static_cast<unsigned>(std::clamp(seconds / std::max(first_round_s, 1e-6), 3.0, 25.0));
   for (unsigned k = 1; k <= rounds; ++k) {
     std::fprintf(stderr, "round %u of %u (%.1f s each)\n", k, rounds, first_round_s);
     run_round();

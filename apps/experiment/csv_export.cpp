@@ -46,7 +46,6 @@ std::string csv_field(sqlite3_stmt* s, int i) {
   }
 }
 
-
 } // namespace
 
 std::vector<ExportedTable> export_csv(const std::string& db_path, const std::string& out_dir) {

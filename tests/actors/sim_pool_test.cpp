@@ -68,8 +68,8 @@ Answer evaluate(int jobs, unsigned threads, const std::shared_ptr<const sim::Mod
   const auto pool = rt.spawn("pool", [&] {
     return std::make_unique<SimPool>(SimPoolConfig{model, 150.0f, true, jobs});
   });
-  const auto requester = rt.spawn(
-      "requester", [&] { return std::make_unique<Requester>(pool, request, answer); });
+  const auto requester =
+      rt.spawn("requester", [&] { return std::make_unique<Requester>(pool, request, answer); });
   rt.send(requester, proto::StartEvolution{});
   rt.run_until_quiescent();
   rt.shutdown();

@@ -42,9 +42,9 @@ TEST(Cli, BenchJsonHasTheContractFields) {
   ASSERT_EQ(r.status, 0) << r.out;
   std::ifstream in(path);
   const std::string json((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  for (const char* field : {"\"results\"", "\"name\"", "\"threads\"", "\"evaluations_per_hour\"",
-                            "\"robot_steps_per_s\"", "\"speedup\"", "\"runtime_overhead\"",
-                            "\"peak_rss_mb\""}) {
+  for (const char* field :
+       {"\"results\"", "\"name\"", "\"threads\"", "\"evaluations_per_hour\"",
+        "\"robot_steps_per_s\"", "\"speedup\"", "\"runtime_overhead\"", "\"peak_rss_mb\""}) {
     EXPECT_NE(json.find(field), std::string::npos) << field;
   }
   adea::proto::BenchReport report;
@@ -59,8 +59,7 @@ TEST(Cli, BenchJsonHasTheContractFields) {
     EXPECT_EQ(result.name() == "swarm8", result.virtual_to_wall() > 0.0) << result.name();
   }
   for (const char* name : {"bare_full", "bare_mix", "bare_mix_stream", "evolve", "swarm8"}) {
-    EXPECT_EQ(seen[name], (all > 1 ? std::set<unsigned>{1u, all} : std::set<unsigned>{1u}))
-        << name;
+    EXPECT_EQ(seen[name], (all > 1 ? std::set<unsigned>{1u, all} : std::set<unsigned>{1u})) << name;
     ASSERT_TRUE(report.speedup().contains(name)) << name;
     EXPECT_GT(report.speedup().at(name), 0.0) << name;
   }
