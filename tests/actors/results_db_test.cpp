@@ -20,6 +20,7 @@
 #include <vector>
 
 #include "sim/controller.hpp"
+#include "tests/actors/sqlite_rows.hpp"
 
 namespace adea::actors {
 namespace {
@@ -41,17 +42,11 @@ protected:
   fs::path dir_;
 };
 
-// Read-only view of the file through the sqlite3 C API, independent of ResultsDb.
-class Reader {
+// Read-only view of the file through the sqlite3 C API, independent of ResultsDb, with typed
+// cells (SqliteRows, which it extends, gives them as strings).
+class Reader : public test_support::SqliteRows {
 public:
-  explicit Reader(const std::string& path) {
-    if (sqlite3_open_v2(path.c_str(), &db_, SQLITE_OPEN_READONLY, nullptr) != SQLITE_OK) {
-      ADD_FAILURE() << "cannot open " << path << ": " << sqlite3_errmsg(db_);
-    }
-  }
-  ~Reader() { sqlite3_close_v2(db_); }
-  Reader(const Reader&) = delete;
-  Reader& operator=(const Reader&) = delete;
+  using SqliteRows::SqliteRows;
 
   struct Row {
     std::vector<sqlite3_value*> cells; // owned copies
@@ -101,9 +96,6 @@ public:
     const auto r = query("SELECT COUNT(*) FROM " + table_and_where);
     return r.size() == 1 ? r[0].i(0) : -1;
   }
-
-private:
-  sqlite3* db_ = nullptr;
 };
 
 proto::GenomeMsg genome_of(std::initializer_list<float> genes) {

@@ -86,7 +86,7 @@ public:
     return r.size() == 1 ? static_cast<std::int64_t>(r[0][0]) : -1;
   }
 
-private:
+protected:
   sqlite3* db_ = nullptr;
 };
 
