@@ -47,11 +47,22 @@ void SimPool::evaluate(proto::EvaluateGeneration&& request, runtime::Context& ct
       genomes.push_back(from_msg(request.genomes(i)));
       seeds.push_back(request.seeds(i));
     }
-    // Each job captures what it reads by value (the model is shared and immutable).
+    // Each job captures what it reads by value (the model is shared and immutable). Its cost is
+    // its own chunk's steps / sim_rate, and it promises as it goes the steps it has certainly
+    // run, so that under the virtual clock the world can keep ticking while it computes.
+    const bool paced = config_.pace_by_cost;
+    const double rate = config_.sim_rate_steps_per_s;
     ctx.submit([model = config_.model, genomes = std::move(genomes), seeds = std::move(seeds),
-                first = static_cast<std::uint32_t>(first), count] {
-      const auto results = sim::evaluate_batch(*model, genomes, seeds);
+                first = static_cast<std::uint32_t>(first), count, paced,
+                rate](runtime::JobProgress& progress) {
+      const auto cost_of = [paced, rate](std::uint64_t steps) {
+        return paced ? runtime::from_seconds(static_cast<double>(steps) / rate)
+                     : runtime::Duration::zero();
+      };
+      const auto results = sim::evaluate_batch(
+          *model, genomes, seeds, [&](std::uint64_t steps) { progress.at_least(cost_of(steps)); });
       proto::GenerationEvaluated part;
+      std::uint64_t steps = 0;
       for (int l = 0; l < count; ++l) {
         const auto& r = results[static_cast<std::size_t>(l)];
         auto* outcome = part.add_outcomes();
@@ -59,12 +70,12 @@ void SimPool::evaluate(proto::EvaluateGeneration&& request, runtime::Context& ct
         outcome->set_utility(r.utility);
         outcome->set_steps_run(r.steps_run);
         outcome->set_aborted(r.aborted);
+        steps += r.steps_run;
       }
-      // The cost is charged once for the whole generation, in collect(): the robot's CPU runs
-      // the evaluations one after another, the host runs them side by side.
-      return runtime::JobOutput{runtime::box(std::move(part)), runtime::Duration::zero()};
+      return runtime::JobOutput{runtime::box(std::move(part)), cost_of(steps)};
     });
   }
+  submitted_ = ctx.now();
   if (outstanding_ == 0) {
     ctx.send(requester_, std::move(answer_));
   }
@@ -82,12 +93,17 @@ void SimPool::collect(proto::GenerationEvaluated&& chunk, runtime::Context& ctx)
   const double cost_s =
       static_cast<double>(answer_.simulated_steps()) / config_.sim_rate_steps_per_s;
   answer_.set_cost_s(cost_s);
-  if (!config_.pace_by_cost) {
+  // The robot's CPU runs the chunks one after another, the host side by side: the generation
+  // costs the sum of the chunks, counted from the request. The last chunk came at most that late
+  // (a chunk's own cost is part of the sum); with one chunk it came exactly then.
+  const runtime::Duration left = config_.pace_by_cost
+                                     ? submitted_ + runtime::from_seconds(cost_s) - ctx.now()
+                                     : runtime::Duration::zero();
+  if (left <= runtime::Duration::zero()) {
     ctx.send(requester_, std::move(answer_));
     return;
   }
-  ctx.after(runtime::from_seconds(cost_s),
-            [this](runtime::Context& c) { c.send(requester_, std::move(answer_)); });
+  ctx.after(left, [this](runtime::Context& c) { c.send(requester_, std::move(answer_)); });
 }
 
 } // namespace adea::actors

@@ -39,6 +39,7 @@ private:
   runtime::ActorRef requester_;
   proto::GenerationEvaluated answer_;
   std::size_t outstanding_ = 0;
+  runtime::Time submitted_{}; // when the generation was asked for
 };
 
 } // namespace adea::actors

@@ -140,6 +140,9 @@ public:
   // virtual instant now() + cost (real clock: as soon as it is computed).
   void submit(Job job);
   void submit(std::function<JobOutput()> work, Duration min_cost = Duration::zero()) {
+    submit(Job{[w = std::move(work)](JobProgress&) { return w(); }, min_cost});
+  }
+  void submit(std::function<JobOutput(JobProgress&)> work, Duration min_cost = Duration::zero()) {
     submit(Job{std::move(work), min_cost});
   }
 

@@ -15,10 +15,22 @@ struct JobOutput {
   Duration cost{0};
 };
 
+// What a running job may tell the virtual clock as it goes: that its cost will be at least
+// `cost`. The clock may then advance to submit + cost while the job still runs, so a job whose
+// cost is known only at the end (min_cost 0) need not hold everyone else back until it ends. A
+// job whose final cost is below what it promised fails (supervision). Ignored by the real clock.
+class JobProgress {
+public:
+  virtual void at_least(Duration cost) = 0;
+
+protected:
+  ~JobProgress() = default;
+};
+
 struct Job {
   // Runs on a worker thread, concurrently with the actors and other jobs: capture by value and
   // touch no actor state.
-  std::function<JobOutput()> work;
+  std::function<JobOutput(JobProgress&)> work;
   // A promise that cost >= min_cost (lookahead): the virtual clock may advance to
   // submit + min_cost while the job still runs. A job that breaks it fails (supervision).
   Duration min_cost{0};

@@ -69,7 +69,9 @@ Runtime::Runtime(RuntimeOptions options)
     clock_ = std::make_unique<RealClock>();
     host_ = std::make_unique<FiberThreads>(threads_);
   }
-  jobs_ = std::make_unique<WorkerPool>(threads_);
+  // Virtual clock: the event loop's thread is one of the `threads`. It runs a queued job whenever
+  // it would otherwise wait for one, so with 1 thread everything runs on it.
+  jobs_ = std::make_unique<WorkerPool>(vclock_ ? threads_ - 1 : threads_);
 }
 
 Runtime::~Runtime() {
@@ -190,28 +192,49 @@ void Runtime::trace_receive(const ActorCell& to, const Envelope& e) const {
 
 namespace {
 
+// What a running job promises: the virtual clock hears of every raise; compute() checks the
+// final cost against the largest.
+class Promises final : public JobProgress {
+public:
+  Promises(VirtualClock* clock, const VirtualClock::JobTicket& ticket, Duration min_cost)
+      : clock_(clock), ticket_(ticket), largest_(min_cost) {}
+  void at_least(Duration cost) override {
+    if (cost > largest_) {
+      largest_ = cost;
+      if (clock_ != nullptr) {
+        clock_->promise_job(ticket_, cost);
+      }
+    }
+  }
+  Duration largest() const { return largest_; }
+
+private:
+  VirtualClock* clock_;
+  VirtualClock::JobTicket ticket_;
+  Duration largest_;
+};
+
 // Runs a job's work; the envelope to deliver, and the cost to charge.
-std::pair<std::shared_ptr<Envelope>, Duration> compute(Job& job) {
+std::pair<std::shared_ptr<Envelope>, Duration> compute(Job& job, Promises& promises) {
   auto e = std::make_shared<Envelope>();
-  Duration cost = job.min_cost;
   try {
-    JobOutput out = job.work();
+    JobOutput out = job.work(promises);
     if (!out.result) {
       throw std::logic_error("job returned no result message");
     }
-    if (out.cost < job.min_cost) {
+    if (out.cost < promises.largest()) {
       throw std::logic_error("job cost " + std::to_string(out.cost.count()) +
-                             " ns is below its declared min_cost " +
-                             std::to_string(job.min_cost.count()) + " ns");
+                             " ns is below what it promised (min_cost or a later promise), " +
+                             std::to_string(promises.largest().count()) + " ns");
     }
-    cost = out.cost;
     e->kind = EnvelopeKind::job_result;
     e->body = std::move(out.result);
+    return {e, out.cost};
   } catch (...) {
     e->kind = EnvelopeKind::job_failed;
     e->error = std::current_exception();
   }
-  return {e, cost};
+  return {e, promises.largest()};
 }
 
 } // namespace
@@ -231,7 +254,8 @@ void Runtime::submit_job(const CellPtr& cell, Job job) {
   if (vclock_) {
     const VirtualClock::JobTicket ticket = vclock_->begin_job(job.min_cost);
     jobs_->post([this, deliver, ticket, job = std::move(job)]() mutable {
-      auto [e, cost] = compute(job);
+      Promises promises(vclock_, ticket, ticket.min_cost);
+      auto [e, cost] = compute(job, promises);
       // Delivered by the event loop at submit + cost, in (time, seq) order: which host thread
       // finished first does not matter.
       vclock_->finish_job(ticket, cost, [deliver, e = std::move(e)] { deliver(e); });
@@ -239,7 +263,8 @@ void Runtime::submit_job(const CellPtr& cell, Job job) {
     });
   } else {
     jobs_->post([this, deliver, job = std::move(job)]() mutable {
-      deliver(compute(job).first);
+      Promises promises(nullptr, {}, job.min_cost);
+      deliver(compute(job, promises).first);
       jobs_running_.fetch_sub(1);
     });
   }
@@ -311,7 +336,7 @@ RunResult Runtime::run_virtual(Time until) {
     if (stop_requested_.exchange(false)) {
       return RunResult::stopped;
     }
-    switch (vclock_->step(until)) {
+    switch (vclock_->step(until, [this] { return jobs_->run_one(); })) {
     case VirtualClock::Step::fired:
     case VirtualClock::Step::interrupted:
       continue;

@@ -29,16 +29,37 @@ std::size_t VirtualClock::pending_timers() const {
 VirtualClock::JobTicket VirtualClock::begin_job(Duration min_cost) {
   std::lock_guard lock(mutex_);
   const JobTicket ticket{next_seq_++, now(), std::max(min_cost, Duration::zero())};
-  running_jobs_.insert(Key{ticket.submitted + ticket.min_cost, ticket.seq});
+  const Time earliest = ticket.submitted + ticket.min_cost;
+  running_jobs_.insert(Key{earliest, ticket.seq});
+  job_earliest_.emplace(ticket.seq, earliest);
   return ticket;
+}
+
+void VirtualClock::promise_job(const JobTicket& ticket, Duration cost) {
+  {
+    std::lock_guard lock(mutex_);
+    auto it = job_earliest_.find(ticket.seq);
+    const Time earliest = ticket.submitted + cost;
+    if (it == job_earliest_.end() || earliest <= it->second) {
+      return;
+    }
+    running_jobs_.erase(Key{it->second, ticket.seq});
+    running_jobs_.insert(Key{earliest, ticket.seq});
+    it->second = earliest;
+    ++changes_;
+  }
+  changed_.notify_all();
 }
 
 void VirtualClock::finish_job(const JobTicket& ticket, Duration cost, std::function<void()> fire) {
   {
     std::lock_guard lock(mutex_);
-    running_jobs_.erase(Key{ticket.submitted + ticket.min_cost, ticket.seq});
-    events_.emplace(Key{ticket.submitted + std::max(cost, ticket.min_cost), ticket.seq},
-                    std::move(fire));
+    const auto it = job_earliest_.find(ticket.seq);
+    running_jobs_.erase(Key{it->second, ticket.seq});
+    const Time at = std::max(ticket.submitted + cost, it->second);
+    job_earliest_.erase(it);
+    events_.emplace(Key{at, ticket.seq}, std::move(fire));
+    ++changes_;
   }
   changed_.notify_all();
 }
@@ -51,7 +72,7 @@ void VirtualClock::interrupt() {
   changed_.notify_all();
 }
 
-VirtualClock::Step VirtualClock::step(Time limit) {
+VirtualClock::Step VirtualClock::step(Time limit, const std::function<bool()>& help) {
   std::unique_lock lock(mutex_);
   for (;;) {
     if (interrupted_) {
@@ -83,7 +104,18 @@ VirtualClock::Step VirtualClock::step(Time limit) {
       now_.store(std::max(limit, now()).count(), std::memory_order_release);
       return Step::reached_limit;
     }
-    changed_.wait(lock);
+    // Wait for a running job: run a queued one meanwhile if there is one, else sleep until a job
+    // finishes or raises its bound (changes_ tells whether that happened while unlocked).
+    const std::uint64_t seen = changes_;
+    if (help) {
+      lock.unlock();
+      const bool ran = help();
+      lock.lock();
+      if (ran) {
+        continue;
+      }
+    }
+    changed_.wait(lock, [&] { return changes_ != seen || interrupted_; });
   }
 }
 

@@ -4,7 +4,8 @@
 // Events are ordered by (time, sequence number); sequence numbers are handed out by the single
 // event-loop thread, so the order never depends on which host thread finished first. A running
 // job holds back the clock: an event may fire only if no running job could still deliver at or
-// before it, i.e. the event's key is below every running job's (submit + min_cost, seq).
+// before it, i.e. the event's key is below every running job's (submit + min_cost, seq). A job
+// may raise that bound while it runs (promise_job), letting the clock go further.
 #include "runtime/clock.hpp"
 
 #include <atomic>
@@ -30,13 +31,19 @@ public:
   };
   // Event-loop thread: a job starts now; it will deliver no earlier than now + min_cost.
   JobTicket begin_job(Duration min_cost);
-  // Any thread: the job is done; fire() runs at ticket.submitted + cost (cost >= min_cost).
+  // Any thread, while the job runs: it will deliver no earlier than ticket.submitted + cost.
+  // Only raises the job's bound (a smaller promise than the last changes nothing).
+  void promise_job(const JobTicket& ticket, Duration cost);
+  // Any thread: the job is done; fire() runs at ticket.submitted + cost (cost at least every
+  // promise: the caller checks it).
   void finish_job(const JobTicket& ticket, Duration cost, std::function<void()> fire);
 
   enum class Step { fired, quiescent, reached_limit, interrupted };
   // Event-loop thread: waits until the earliest event is safe, advances the clock to it and fires
   // it. Never advances past `limit` (the clock is left at `limit` when nothing is due by then).
-  Step step(Time limit);
+  // While it would wait for running jobs it calls `help` (without the lock), which may run a
+  // queued job on this thread and says whether it did.
+  Step step(Time limit, const std::function<bool()>& help = {});
   // Any thread: makes a waiting step() return `interrupted`.
   void interrupt();
 
@@ -51,7 +58,9 @@ private:
   std::condition_variable changed_;
   std::map<Key, std::function<void()>> events_;
   std::map<TimerHandle, Key> timers_;
-  std::set<Key> running_jobs_; // each job's earliest possible delivery
+  std::set<Key> running_jobs_;                 // each job's earliest possible delivery
+  std::map<std::uint64_t, Time> job_earliest_; // the same, by job seq
+  std::uint64_t changes_ = 0;                  // job bounds raised or jobs finished
   std::uint64_t next_seq_ = 1;
   bool interrupted_ = false;
   std::atomic<Time::rep> now_{0};

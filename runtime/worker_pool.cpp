@@ -2,7 +2,7 @@
 
 namespace adea::runtime {
 
-WorkerPool::WorkerPool(unsigned threads) {
+WorkerPool::WorkerPool(unsigned threads) : available_(threads) {
   threads_.reserve(threads);
   for (unsigned i = 0; i < threads; ++i) {
     threads_.emplace_back([this] { serve(); });
@@ -18,6 +18,8 @@ WorkerPool::~WorkerPool() {
   for (auto& t : threads_) {
     t.join();
   }
+  while (run_one()) { // no threads: the queue is still there
+  }
 }
 
 void WorkerPool::post(std::function<void()> work) {
@@ -26,6 +28,20 @@ void WorkerPool::post(std::function<void()> work) {
     queue_.push_back(std::move(work));
   }
   ready_.notify_one();
+}
+
+bool WorkerPool::run_one() {
+  std::function<void()> work;
+  {
+    std::lock_guard lock(mutex_);
+    if (queue_.size() <= available_) {
+      return false;
+    }
+    work = std::move(queue_.front());
+    queue_.pop_front();
+  }
+  work();
+  return true;
 }
 
 void WorkerPool::serve() {
@@ -39,8 +55,11 @@ void WorkerPool::serve() {
       }
       work = std::move(queue_.front());
       queue_.pop_front();
+      --available_;
     }
     work();
+    std::lock_guard lock(mutex_);
+    ++available_;
   }
 }
 

@@ -1,6 +1,6 @@
 #pragma once
 // The fixed pool of host threads that compute jobs. Plain threads: jobs are computations that
-// do not block on actors, so they need no fibers.
+// do not block on actors, so they need no fibers. Another thread may help (run_one()).
 #include <condition_variable>
 #include <deque>
 #include <functional>
@@ -18,6 +18,10 @@ public:
   WorkerPool& operator=(const WorkerPool&) = delete;
 
   void post(std::function<void()> work);
+  // Runs the oldest queued work on the calling thread if no idle pool thread is about to take it;
+  // says whether it did. How a thread that would otherwise wait lends a hand (with 0 threads, it
+  // does all the work) without taking work from a pool thread that is waking up for it.
+  bool run_one();
 
 private:
   void serve();
@@ -26,6 +30,7 @@ private:
   std::condition_variable ready_;
   std::deque<std::function<void()>> queue_;
   bool closing_ = false;
+  std::size_t available_ = 0; // pool threads not running work (waiting, or not yet started)
   std::vector<std::thread> threads_;
 };
 

@@ -371,9 +371,9 @@ template <int K> class Batch {
 
 public:
   Batch(const Model& model, const Genome* genomes, std::span<const Start> starts,
-        EvaluationResult* out)
+        EvaluationResult* out, const StepsProgress& progress)
       : model_(model), c_(model), genomes_(genomes), starts_(starts), out_(out),
-        state_(std::make_unique<typename Kn::State>()) {}
+        progress_(progress), state_(std::make_unique<typename Kn::State>()) {}
 
   void run() {
     auto& S = *state_;
@@ -385,7 +385,10 @@ public:
       }
     }
     typename Kn::F dist[kInputs];
-    while (Kn::any(S.active)) {
+    for (std::uint32_t iteration = 1; Kn::any(S.active); ++iteration) {
+      if (progress_ && iteration % kProgressEvery == 0) {
+        report_progress();
+      }
       for (int i = 0; i < c_.n; ++i) {
         Kn::sense(model_, c_, S, i, dist);
         Kn::activate(c_, S, dist);
@@ -411,6 +414,19 @@ public:
   }
 
 private:
+  // Batch steps between two StepsProgress reports: often enough that a waiting event loop is
+  // never held back for long (each step is about a microsecond), rarely enough to cost nothing.
+  static constexpr std::uint32_t kProgressEvery = 32;
+
+  void report_progress() const {
+    const auto& S = *state_;
+    std::uint64_t steps = ended_steps_;
+    for (int l = 0; l < K; ++l) {
+      steps += S.active[l] != 0 ? static_cast<std::uint64_t>(S.steps_run[l]) : 0;
+    }
+    progress_(steps);
+  }
+
   // Puts the next genome of the queue into lane `l`.
   void load(int l) {
     auto& S = *state_;
@@ -443,6 +459,7 @@ private:
     EvaluationResult& r = out_[S.task[l]];
     r = EvaluationResult{};
     r.steps_run = static_cast<std::uint32_t>(S.steps_run[l]);
+    ended_steps_ += r.steps_run;
     r.cause = static_cast<AbortCause>(S.cause[l]);
     r.aborted = r.cause != AbortCause::none;
     r.robot_a = S.robot_a[l];
@@ -460,20 +477,27 @@ private:
   const Genome* genomes_;
   std::span<const Start> starts_;
   EvaluationResult* out_;
+  const StepsProgress& progress_;
   std::unique_ptr<typename Kn::State> state_;
   std::size_t next_ = 0;
+  std::uint64_t ended_steps_ = 0;
 };
 
 void run(const Model& model, const Genome* genomes, const std::uint64_t* seeds, std::size_t count,
-         EvaluationResult* out) {
+         EvaluationResult* out, const StepsProgress& progress) {
   // Without AVX the vector types are split into 128-bit pieces or single floats, and the lanes
   // ran 3 times slower than the scalar evaluator (a -DADEA_NATIVE=OFF x86-64 build, bench_sim).
   // One genome needs no lanes, and an evaluation of no steps (make_model() forbids it) no loop.
   // The scalar evaluator gives the same results.
   const bool scalar = lanes::kNativeLanes == 1 || count == 1 || model.evaluation_steps == 0;
   if (scalar) {
+    std::uint64_t steps = 0;
     for (std::size_t t = 0; t < count; ++t) {
       out[t] = evaluate_genome(model, genomes[t], seeds[t]);
+      steps += out[t].steps_run;
+      if (progress) {
+        progress(steps);
+      }
     }
     return;
   }
@@ -487,9 +511,9 @@ void run(const Model& model, const Genome* genomes, const std::uint64_t* seeds, 
   // The batch is as wide as the host's registers (8 lanes with AVX, 16 with AVX-512), and 8
   // wide when there are no more genomes than that.
   if (count <= 8 || lanes::kNativeLanes < kBatchLanes) {
-    Batch<8>(model, genomes, starts, out).run();
+    Batch<8>(model, genomes, starts, out, progress).run();
   } else {
-    Batch<kBatchLanes>(model, genomes, starts, out).run();
+    Batch<kBatchLanes>(model, genomes, starts, out, progress).run();
   }
 }
 
@@ -500,16 +524,17 @@ void evaluate_batch(const Model& model, const Genome* genomes, const std::uint64
   if (count < 1 || count > kBatchLanes) {
     throw std::invalid_argument("evaluate_batch: count must lie in [1, kBatchLanes]");
   }
-  run(model, genomes, seeds, static_cast<std::size_t>(count), out);
+  run(model, genomes, seeds, static_cast<std::size_t>(count), out, {});
 }
 
 std::vector<EvaluationResult> evaluate_batch(const Model& model, std::span<const Genome> genomes,
-                                             std::span<const std::uint64_t> seeds) {
+                                             std::span<const std::uint64_t> seeds,
+                                             const StepsProgress& progress) {
   if (genomes.size() != seeds.size()) {
     throw std::invalid_argument("evaluate_batch: genomes and seeds differ in number");
   }
   std::vector<EvaluationResult> results(genomes.size());
-  run(model, genomes.data(), seeds.data(), genomes.size(), results.data());
+  run(model, genomes.data(), seeds.data(), genomes.size(), results.data(), progress);
   return results;
 }
 

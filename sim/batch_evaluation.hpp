@@ -8,6 +8,7 @@
 // length) takes the next genome of the queue; the batch stops when the queue is empty and no lane
 // is left running. Which lane runs which genome changes no result.
 #include <cstdint>
+#include <functional>
 #include <span>
 #include <vector>
 
@@ -28,10 +29,17 @@ inline constexpr int kBatchLanes = 16;
 void evaluate_batch(const Model& model, const Genome* genomes, const std::uint64_t* seeds,
                     int count, EvaluationResult* out);
 
+// Told now and then, while a batch runs, a lower bound on the steps its genomes will have run
+// in all (the sum of their steps_run): the steps of the evaluations that ended plus those the
+// running ones have taken so far. It only grows. A caller that charges time by steps can promise
+// that much before the end (runtime::JobProgress).
+using StepsProgress = std::function<void(std::uint64_t at_least_steps)>;
+
 // Any number of genomes (genomes.size() == seeds.size()) through kBatchLanes lanes, each lane
 // taking the next genome as soon as its evaluation ends.
 std::vector<EvaluationResult> evaluate_batch(const Model& model, std::span<const Genome> genomes,
-                                             std::span<const std::uint64_t> seeds);
+                                             std::span<const std::uint64_t> seeds,
+                                             const StepsProgress& progress = {});
 
 // Genomes per chunk when `total` genomes are cut into `parts` equal chunks in order (the last may
 // be shorter): how a generation is shared out between jobs or threads.

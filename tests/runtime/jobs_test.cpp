@@ -1,5 +1,6 @@
 // Virtual-cost jobs: delivered in virtual-time order whatever order the host finishes them,
-// computed in parallel, and the lookahead (min_cost) lets the clock move while they run.
+// computed in parallel, and the lookahead (min_cost, or a promise made while running) lets the
+// clock move while they run.
 #include "tests/runtime/helpers.hpp"
 
 #include <gtest/gtest.h>
@@ -102,7 +103,7 @@ private:
 };
 
 TEST(Jobs, MinCostLetsTheClockAdvanceWhileAJobRuns) {
-  Runtime rt({.threads = 1});
+  Runtime rt({.threads = 2}); // the event loop's thread and one worker
   std::atomic<bool> fired{false};
   std::vector<std::int64_t> log;
   rt.spawn<Lookahead>("lookahead", {}, &fired, &log);
@@ -144,6 +145,99 @@ TEST(Jobs, ClockDoesNotPassAnInstantARunningJobCouldStillReach) {
   rt.spawn<Conservative>("conservative", {}, &done, &log);
   rt.run_until_quiescent();
   EXPECT_EQ(log, (std::vector<std::string>{"timer, job done: yes", "job@2000"}));
+}
+
+// The same without min_cost: the job promises 5 s once it has started, and that promise alone
+// lets the clock reach the timer at 1 s while the job still runs.
+class Promising : public Actor {
+public:
+  Promising(std::atomic<bool>* timer_fired, std::vector<std::int64_t>* log)
+      : fired_(timer_fired), log_(log) {
+    on<Int64Value>([log](Int64Value&& m, Context& ctx) {
+      log->push_back(m.value());
+      log->push_back(ms(ctx.now()));
+    });
+  }
+  void started(Context& ctx) override {
+    ctx.after(1s, [fired = fired_, log = log_](Context& c) {
+      log->push_back(ms(c.now()));
+      fired->store(true);
+    });
+    ctx.submit([fired = fired_](JobProgress& progress) {
+      progress.at_least(2s);
+      progress.at_least(5s);
+      progress.at_least(3s); // a smaller promise changes nothing
+      const auto give_up = std::chrono::steady_clock::now() + 5s;
+      while (!fired->load() && std::chrono::steady_clock::now() < give_up) {
+        std::this_thread::sleep_for(1ms);
+      }
+      return JobOutput{box(i64(fired->load() ? 1 : 0)), 6s};
+    });
+  }
+
+private:
+  std::atomic<bool>* fired_;
+  std::vector<std::int64_t>* log_;
+};
+
+TEST(Jobs, APromiseMadeWhileRunningLetsTheClockAdvance) {
+  Runtime rt({.threads = 2});
+  std::atomic<bool> fired{false};
+  std::vector<std::int64_t> log;
+  rt.spawn<Promising>("promising", {}, &fired, &log);
+  rt.run_until_quiescent();
+  EXPECT_EQ(log, (std::vector<std::int64_t>{1000, 1, 6000}));
+}
+
+class BreaksItsPromise : public Actor {
+public:
+  void started(Context& ctx) override {
+    ctx.submit([](JobProgress& progress) {
+      progress.at_least(5s);
+      return JobOutput{box(i64(0)), 2s};
+    });
+  }
+};
+
+TEST(Jobs, AJobWhoseCostIsBelowItsPromiseFails) {
+  Runtime rt({.threads = 2});
+  rt.spawn<BreaksItsPromise>("breaks_its_promise");
+  try {
+    rt.run_until_quiescent();
+    FAIL() << "expected the broken promise to fail the actor";
+  } catch (const std::logic_error& e) {
+    EXPECT_NE(std::string(e.what()).find("below what it promised"), std::string::npos) << e.what();
+  }
+}
+
+// Under the virtual clock the event loop's thread is one of the `threads`: with 1, it runs every
+// job itself, when it would otherwise wait for it.
+class WhereJobsRun : public Actor {
+public:
+  WhereJobsRun(std::vector<std::thread::id>* ran_on, int jobs) : ran_on_(ran_on), jobs_(jobs) {
+    on<Int64Value>([](Int64Value&&, Context&) {});
+  }
+  void started(Context& ctx) override {
+    for (int i = 0; i < jobs_; ++i) {
+      ctx.submit([ran_on = ran_on_] {
+        ran_on->push_back(std::this_thread::get_id()); // one thread: no race
+        return JobOutput{box(i64(0)), 1s};
+      });
+    }
+  }
+
+private:
+  std::vector<std::thread::id>* ran_on_;
+  int jobs_;
+};
+
+TEST(Jobs, WithOneThreadTheEventLoopRunsTheJobs) {
+  Runtime rt({.threads = 1});
+  std::vector<std::thread::id> ran_on;
+  rt.spawn<WhereJobsRun>("where_jobs_run", {}, &ran_on, 3);
+  EXPECT_EQ(rt.run_until_quiescent(), RunResult::quiescent);
+  EXPECT_EQ(ran_on, std::vector<std::thread::id>(3, std::this_thread::get_id()));
+  EXPECT_EQ(rt.now(), Time(1s));
 }
 
 class Failing : public Actor {

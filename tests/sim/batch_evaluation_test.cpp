@@ -202,6 +202,31 @@ TEST(BatchEvaluation, QueueOrderChangesNoResult) {
   }
 }
 
+// What the progress callback promises (a SimPool job promises the runtime that much virtual cost
+// before it ends): bounds that never shrink, never exceed the steps finally run, and come often
+// enough to be of use, here in full batches, a half-filled one, and one genome (scalar path).
+TEST(BatchEvaluation, ProgressIsALowerBoundThatOnlyGrows) {
+  const Model model = default_model();
+  for (const std::size_t count : {std::size_t{1}, std::size_t{5}, 3 * std::size_t{kBatchLanes}}) {
+    SCOPED_TRACE(testing::Message() << count << " genomes");
+    const Case c = random_case(8, count);
+    std::vector<std::uint64_t> reports;
+    const auto results =
+        evaluate_batch(model, c.genomes, c.seeds, [&](std::uint64_t s) { reports.push_back(s); });
+    std::uint64_t total = 0;
+    for (const auto& r : results) {
+      total += r.steps_run;
+    }
+    ASSERT_FALSE(reports.empty());
+    EXPECT_TRUE(std::is_sorted(reports.begin(), reports.end()));
+    EXPECT_LE(reports.back(), total);
+    if (count > 1) { // lanes: a report every 32 batch steps; the avoider runs ~1000 steps
+      EXPECT_GE(reports.size(), 20u);
+      EXPECT_GE(reports.back(), total / 2);
+    }
+  }
+}
+
 TEST(BatchEvaluation, RejectsBadCounts) {
   const Model model = default_model();
   const Genome g{};
