@@ -2,8 +2,9 @@
 // The runtime: owns the clock, the threads, and every actor.
 //
 // Virtual clock: all actor fibers run on the thread that calls run_*() (one deterministic
-// sequence), jobs run on `threads` worker threads. Real clock: actor fibers run on `threads`
-// threads, timers on an Asio thread, jobs on `threads` worker threads.
+// sequence); jobs run on `threads - 1` worker threads and on that thread whenever it would wait
+// for one, so `threads` is the number of threads at work. Real clock: actor fibers run on
+// `threads` threads, timers on an Asio thread, jobs on `threads` worker threads.
 #include "runtime/actor.hpp"
 #include "runtime/clock.hpp"
 #include "runtime/fiber_host.hpp"

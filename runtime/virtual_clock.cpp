@@ -43,9 +43,20 @@ void VirtualClock::promise_job(const JobTicket& ticket, Duration cost) {
     if (it == job_earliest_.end() || earliest <= it->second) {
       return;
     }
+    const Key before = *running_jobs_.begin();
     running_jobs_.erase(Key{it->second, ticket.seq});
     running_jobs_.insert(Key{earliest, ticket.seq});
     it->second = earliest;
+    // Wake a waiting step() only if it can now go on: the earliest event became safe, or every
+    // running job is now past the limit it waits for. A job promises often; most promises change
+    // nothing for anyone, and a wake-up costs the job a system call.
+    const Key& after = *running_jobs_.begin();
+    const bool unblocks =
+        after != before &&
+        ((!events_.empty() && events_.begin()->first < after) || after.at > limit_);
+    if (!unblocks) {
+      return;
+    }
     ++changes_;
   }
   changed_.notify_all();
@@ -74,6 +85,7 @@ void VirtualClock::interrupt() {
 
 VirtualClock::Step VirtualClock::step(Time limit, const std::function<bool()>& help) {
   std::unique_lock lock(mutex_);
+  limit_ = limit;
   for (;;) {
     if (interrupted_) {
       interrupted_ = false;

@@ -60,7 +60,8 @@ private:
   std::map<TimerHandle, Key> timers_;
   std::set<Key> running_jobs_;                 // each job's earliest possible delivery
   std::map<std::uint64_t, Time> job_earliest_; // the same, by job seq
-  std::uint64_t changes_ = 0;                  // job bounds raised or jobs finished
+  std::uint64_t changes_ = 0;                  // what may let a waiting step() go on
+  Time limit_ = Time::max();                   // the limit of the last step()
   std::uint64_t next_seq_ = 1;
   bool interrupted_ = false;
   std::atomic<Time::rep> now_{0};

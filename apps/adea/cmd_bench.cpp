@@ -7,7 +7,9 @@
 #include <atomic>
 #include <barrier>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
+#include <exception>
 #include <fstream>
 #include <functional>
 #include <thread>
@@ -38,6 +40,8 @@ double seconds_since(std::chrono::steady_clock::time_point t0) {
 
 // Tasks per chunk that a thread of the streamed bare loop takes at a time.
 constexpr std::size_t kStreamChunk = 64;
+// Generations of each GA run (evolve, bare_mix) and of each swarm.
+constexpr std::uint32_t kGenerations = 30;
 
 std::uint64_t steps_of(const std::vector<sim::EvaluationResult>& results) {
   std::uint64_t steps = 0;
@@ -110,6 +114,18 @@ Work bare_generations(const sim::Model& model,
   return {evaluations, steps.load(), 0.0};
 }
 
+// An 8-robot adea swarm of 30 generations under the virtual clock, recording nothing.
+Work swarm8(const proto::Config& config, std::uint64_t seed, unsigned threads) {
+  actors::SwarmOptions o;
+  o.config = config;
+  o.robots = 8;
+  o.generations = kGenerations;
+  o.seed = seed;
+  o.threads = threads;
+  const auto s = actors::run_swarm(o);
+  return Work{s.evaluations, s.simulated_steps, s.virtual_time_s};
+}
+
 double median(std::vector<double> v) {
   std::sort(v.begin(), v.end());
   return v[v.size() / 2];
@@ -130,7 +146,7 @@ int run(const cli::ParsedOptions& options) {
   for (int copy = 0; copy < 4; ++copy) {
     full.insert(full.end(), distinct.begin(), distinct.end());
   }
-  constexpr std::uint32_t kEvolveRuns = 4, kGenerations = 30;
+  constexpr std::uint32_t kEvolveRuns = 4;
   const auto generations = actors::ga_mix_generations(config, kEvolveRuns, kGenerations);
   std::vector<actors::EvaluationTask> mix;
   for (const auto& g : generations) {
@@ -161,20 +177,39 @@ int run(const cli::ParsedOptions& options) {
          }
          return w;
        }},
-      {"swarm8",
+      {"swarm8", [&](unsigned t) { return swarm8(config, 1, t); }},
+      // What `adea experiment` does with the threads: whole runs side by side, one per thread.
+      {"swarm8_runs",
        [&](unsigned t) {
-         actors::SwarmOptions o;
-         o.config = config;
-         o.robots = 8;
-         o.generations = kGenerations;
-         o.threads = t;
-         const auto s = actors::run_swarm(o);
-         return Work{s.evaluations, s.simulated_steps, s.virtual_time_s};
+         std::vector<Work> works(t);
+         std::vector<std::exception_ptr> errors(t);
+         std::vector<std::thread> pool;
+         for (unsigned k = 0; k < t; ++k) {
+           pool.emplace_back([&, k] {
+             try {
+               works[k] = swarm8(config, k + 1, 1);
+             } catch (...) {
+               errors[k] = std::current_exception();
+             }
+           });
+         }
+         for (auto& th : pool) {
+           th.join();
+         }
+         Work w;
+         for (unsigned k = 0; k < t; ++k) {
+           if (errors[k]) {
+             std::rethrow_exception(errors[k]);
+           }
+           w.evaluations += works[k].evaluations;
+           w.simulated_steps += works[k].simulated_steps;
+         }
+         return w;
        }},
   };
 
-  // Interleaved rounds: every round runs each case once on 1 thread and once on all, so that the
-  // machine's drift (other tenants, clock changes) falls on all of them alike. Ratios (speed-up,
+  // Interleaved rounds: every round runs each case on 1 thread and on all, so that the machine's
+  // drift (other tenants, clock changes) falls on all of them alike. Ratios (speed-up,
   // overhead) are medians of the ratios within a round; the figures are medians over rounds.
   std::vector<unsigned> thread_counts{1u};
   if (all > 1) {
@@ -185,24 +220,58 @@ int run(const cli::ParsedOptions& options) {
     std::vector<double> walls;
   };
   std::map<std::pair<std::string, unsigned>, Samples> samples;
-  const auto run_round = [&] {
-    double wall = 0.0;
-    for (const auto& c : cases) {
-      for (unsigned t : thread_counts) {
-        const auto t0 = std::chrono::steady_clock::now();
-        const Work w = c.run(t);
-        const double dt = seconds_since(t0);
-        auto& sample = samples[{c.name, t}];
-        sample.work = w;
-        sample.walls.push_back(dt);
-        wall += dt;
-      }
+  // Runs of a case's work per pass, so that no pass is shorter than min_sample_s: a sample of a
+  // tenth of a second on these shared machines moved by ±30 % from one round to the next.
+  std::map<std::pair<std::string, unsigned>, std::uint32_t> runs;
+  const double min_sample_s = std::clamp(seconds / 240.0, 0.05, 0.25);
+  // A round runs the (case, threads) list forward, then backward, and adds up the two passes:
+  // a drift of the machine's speed during the round then falls alike on every pair compared.
+  std::vector<std::pair<const Case*, unsigned>> order;
+  for (const auto& c : cases) {
+    for (unsigned t : thread_counts) {
+      order.emplace_back(&c, t);
     }
-    return wall;
+  }
+  const auto run_round = [&] {
+    double round_wall = 0.0;
+    std::map<std::pair<std::string, unsigned>, Samples> round;
+    const auto run_one = [&](const Case& c, unsigned t) {
+      const std::uint32_t n = runs.contains({c.name, t}) ? runs.at({c.name, t}) : 1;
+      auto& sample = round[{c.name, t}];
+      const auto t0 = std::chrono::steady_clock::now();
+      for (std::uint32_t k = 0; k < n; ++k) {
+        const Work w = c.run(t);
+        sample.work.evaluations += w.evaluations;
+        sample.work.simulated_steps += w.simulated_steps;
+        sample.work.virtual_s += w.virtual_s;
+      }
+      const double dt = seconds_since(t0);
+      sample.walls.push_back(dt);
+      round_wall += dt;
+    };
+    for (const auto& [c, t] : order) {
+      run_one(*c, t);
+    }
+    for (auto it = order.rbegin(); it != order.rend(); ++it) {
+      run_one(*it->first, it->second);
+    }
+    for (auto& [key, sample] : round) {
+      auto& kept = samples[key];
+      kept.work = sample.work;
+      kept.walls.push_back(sample.walls[0] + sample.walls[1]);
+    }
+    return round_wall;
   };
-  // A warm-up round (first touches of memory, the CPU's clock ramping up), not counted; it also
-  // tells how many rounds the budget allows: at least 3, at most 25.
-  const double first_round_s = run_round();
+  // A warm-up round (first touches of memory, the CPU's clock ramping up), not counted; it sets
+  // each case's runs per pass and tells how many rounds the budget allows: at least 3, at most
+  // 25.
+  run_round();
+  double first_round_s = 0.0;
+  for (auto& [key, sample] : samples) {
+    const double one_run = sample.walls.front() / 2.0;
+    runs[key] = static_cast<std::uint32_t>(std::ceil(min_sample_s / std::max(one_run, 1e-6)));
+    first_round_s += 2.0 * one_run * runs[key];
+  }
   samples.clear();
   const auto rounds =
       static_cast<unsigned>(std::clamp(seconds / std::max(first_round_s, 1e-6), 3.0, 25.0));
@@ -225,8 +294,8 @@ int run(const cli::ParsedOptions& options) {
 
   proto::BenchReport report;
   report.set_hardware_threads(all);
-  std::printf("%-15s %7s %16s %16s %9s %7s\n", "name", "threads", "evaluations/h", "robot-steps/s",
-              "wall_s", "repeats");
+  std::printf("%-15s %7s %16s %16s %9s %7s %5s\n", "name", "threads", "evaluations/h",
+              "robot-steps/s", "wall_s", "repeats", "runs");
   for (const auto& c : cases) {
     for (unsigned t : thread_counts) {
       const auto& sample = samples.at({c.name, t});
@@ -238,12 +307,14 @@ int run(const cli::ParsedOptions& options) {
       r->set_robot_steps_per_s(static_cast<double>(sample.work.simulated_steps * clones) / wall);
       r->set_wall_s(wall);
       r->set_repeats(rounds);
+      r->set_runs_per_repeat(2 * runs.at({c.name, t})); // the forward and the backward pass
       r->set_evaluations(sample.work.evaluations);
       if (sample.work.virtual_s > 0) {
         r->set_virtual_to_wall(sample.work.virtual_s / wall);
       }
-      std::printf("%-15s %7u %16.0f %16.0f %9.3f %7u\n", c.name.c_str(), t,
-                  r->evaluations_per_hour(), r->robot_steps_per_s(), r->wall_s(), r->repeats());
+      std::printf("%-15s %7u %16.0f %16.0f %9.3f %7u %5u\n", c.name.c_str(), t,
+                  r->evaluations_per_hour(), r->robot_steps_per_s(), r->wall_s(), r->repeats(),
+                  r->runs_per_repeat());
     }
     (*report.mutable_speedup())[c.name] = ratio_of({c.name, all}, {c.name, 1u});
   }
@@ -285,15 +356,19 @@ const Command& bench_command() {
        "Measure throughput in evaluations per hour: the bare embedded evaluation loop (no "
        "actors, the batched evaluator; bare_full: full-length evaluations; bare_mix: a GA run's "
        "real mix, generation by generation in the simulation pool's batches; bare_mix_stream: "
-       "the same mix streamed through the lanes), adea evolve's pipeline, and an 8-robot adea "
-       "swarm under the virtual clock, each on 1 and on all hardware threads. The cases run in "
+       "the same mix streamed through the lanes), adea evolve's pipeline, an 8-robot adea "
+       "swarm under the virtual clock (swarm8), and as many such swarms side by side as there "
+       "are threads, one thread each, as adea experiment runs them (swarm8_runs), each on 1 and "
+       "on all hardware threads. The cases run in "
        "interleaved rounds of a fixed amount of work; figures are medians over rounds, ratios "
        "medians of the ratios within a round. Prints a table, the speed-ups, the runtime's "
        "overhead (evolve against bare_mix) and peak memory.",
        {
            {"seconds", "S",
-            "rough total time to spend on rounds (a round runs every case once on each thread "
-            "count; after a warm-up round, at least 3 rounds and at most 25)",
+            "rough total time to spend on rounds (a round runs every case on each thread count "
+            "in order, then in reverse order, each time repeated back to back to last at least "
+            "S/240 s, between 0.05 and 0.25 s; after a warm-up round, at least 3 rounds and at "
+            "most 25)",
             "60"},
            {"json", "FILE", "also write the results as JSON to FILE", ""},
            {"config", "FILE", "text-format adea.proto.Config (see proto/adea/config.proto)", ""},

@@ -51,14 +51,23 @@ TEST(Cli, BenchJsonHasTheContractFields) {
   ASSERT_TRUE(google::protobuf::util::JsonStringToMessage(json, &report).ok()) << json;
   const unsigned all = report.hardware_threads();
   std::map<std::string, std::set<unsigned>> seen;
+  std::map<unsigned, std::uint64_t> swarm_runs_evaluations; // per run, by thread count
   for (const auto& result : report.results()) {
     seen[result.name()].insert(result.threads());
+    ASSERT_GE(result.runs_per_repeat(), 1u) << result.name();
+    if (result.name() == "swarm8_runs") {
+      swarm_runs_evaluations[result.threads()] = result.evaluations() / result.runs_per_repeat();
+    }
     EXPECT_GT(result.evaluations_per_hour(), 0.0) << result.name();
     EXPECT_GT(result.robot_steps_per_s(), 0.0) << result.name();
     EXPECT_GE(result.repeats(), 3u) << result.name();
     EXPECT_EQ(result.name() == "swarm8", result.virtual_to_wall() > 0.0) << result.name();
   }
-  for (const char* name : {"bare_full", "bare_mix", "bare_mix_stream", "evolve", "swarm8"}) {
+  // One swarm (8 robots x 30 generations x 10 evaluations) per thread.
+  EXPECT_EQ(swarm_runs_evaluations[1], 2400u);
+  EXPECT_EQ(swarm_runs_evaluations[all], 2400u * all);
+  for (const char* name :
+       {"bare_full", "bare_mix", "bare_mix_stream", "evolve", "swarm8", "swarm8_runs"}) {
     EXPECT_EQ(seen[name], (all > 1 ? std::set<unsigned>{1u, all} : std::set<unsigned>{1u})) << name;
     ASSERT_TRUE(report.speedup().contains(name)) << name;
     EXPECT_GT(report.speedup().at(name), 0.0) << name;
