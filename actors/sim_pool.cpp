@@ -35,7 +35,7 @@ void SimPool::evaluate(proto::EvaluateGeneration&& request, runtime::Context& ct
   }
   const int total = request.genomes_size();
   // Equal chunks in request order, one per job: what goes into a job depends only on the request
-  // and the configuration, never on timing (and no result depends on it at all: the batched
+  // and the configuration, never on timing (and no evaluation depends on it at all: the batched
   // evaluator gives every genome the scalar evaluator's result).
   const int chunk = std::max(sim::chunk_size(total, config_.jobs_per_generation), 1);
   outstanding_ = static_cast<std::size_t>((total + chunk - 1) / chunk);

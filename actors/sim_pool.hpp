@@ -19,10 +19,13 @@ struct SimPoolConfig {
   // under the virtual clock; under the real clock only to pace a desktop like the robot's board.
   bool pace_by_cost = true;
   // Jobs a generation is split into (equal chunks in request order), each evaluated by
-  // sim::evaluate_batch, whose results are the scalar evaluator's: no result depends on the
-  // split. One job per worker thread is fastest for a lone robot; measured with bench_evolve
-  // (population 10, 30 generations), evaluations/s: 1 job 5.5 k at 1 thread; 2 jobs 6.5 k at 2
-  // threads; one scalar job per genome 2.2 k and 3.8 k.
+  // sim::evaluate_batch, whose results are the scalar evaluator's: no evaluation and no answer
+  // time depends on the split. With one chunk the answer is the job's own result event; with
+  // several it is a timer set when the last chunk comes in, which can fall in another place
+  // among other actors' events of the same nanosecond: keep the split fixed where several robots
+  // share a clock (adea swarm: 1). One job per worker thread is fastest for a lone robot; measured
+  // with bench_evolve (population 10, 30 generations), evaluations/s: 1 job 5.5 k at 1 thread; 2
+  // jobs 6.5 k at 2 threads; one scalar job per genome 2.2 k and 3.8 k.
   int jobs_per_generation = 1;
 };
 

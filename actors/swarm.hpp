@@ -18,7 +18,9 @@ struct SwarmOptions {
   std::uint32_t generations = 30;
   std::uint64_t seed = 1;
   unsigned threads = 0;
-  int jobs_per_generation = 1; // each robot's SimPoolConfig (no result depends on it)
+  // Each robot's SimPoolConfig. No evaluation depends on it, but the order of events falling on
+  // the same nanosecond can (sim_pool.hpp): keep it the same at every --threads.
+  int jobs_per_generation = 1;
   runtime::ClockKind clock = runtime::ClockKind::virtual_time;
   std::string out_dir;   // empty: record nothing
   std::uint32_t run = 0; // the `run` key of every row

@@ -140,6 +140,10 @@ public:
   // virtual instant now() + cost (real clock: as soon as it is computed).
   void submit(Job job);
   void submit(std::function<JobOutput()> work, Duration min_cost = Duration::zero()) {
+    if (!work) {
+      submit(Job{nullptr, min_cost}); // refused as a job without work
+      return;
+    }
     submit(Job{[w = std::move(work)](JobProgress&) { return w(); }, min_cost});
   }
   void submit(std::function<JobOutput(JobProgress&)> work, Duration min_cost = Duration::zero()) {

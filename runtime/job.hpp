@@ -18,7 +18,8 @@ struct JobOutput {
 // What a running job may tell the virtual clock as it goes: that its cost will be at least
 // `cost`. The clock may then advance to submit + cost while the job still runs, so a job whose
 // cost is known only at the end (min_cost 0) need not hold everyone else back until it ends. A
-// job whose final cost is below what it promised fails (supervision). Ignored by the real clock.
+// job whose final cost is below what it promised fails (supervision), under either clock; the
+// real clock has no use for the promise otherwise. Call it only from the job's own thread.
 class JobProgress {
 public:
   virtual void at_least(Duration cost) = 0;

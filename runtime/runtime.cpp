@@ -253,19 +253,23 @@ void Runtime::submit_job(const CellPtr& cell, Job job) {
   };
   if (vclock_) {
     const VirtualClock::JobTicket ticket = vclock_->begin_job(job.min_cost);
-    jobs_->post([this, deliver, ticket, job = std::move(job)]() mutable {
+    jobs_->post([this, deliver, ticket, job = std::move(job)]() mutable -> WorkerPool::Finish {
       Promises promises(vclock_, ticket, ticket.min_cost);
       auto [e, cost] = compute(job, promises);
       // Delivered by the event loop at submit + cost, in (time, seq) order: which host thread
-      // finished first does not matter.
-      vclock_->finish_job(ticket, cost, [deliver, e = std::move(e)] { deliver(e); });
-      jobs_running_.fetch_sub(1);
+      // finished first does not matter. Announced once this thread is free again, so that the
+      // loop, woken by it, leaves the next job to this thread instead of running it itself.
+      return [this, deliver, ticket, e = std::move(e), cost = cost] {
+        vclock_->finish_job(ticket, cost, [deliver, e] { deliver(e); });
+        jobs_running_.fetch_sub(1);
+      };
     });
   } else {
-    jobs_->post([this, deliver, job = std::move(job)]() mutable {
-      Promises promises(nullptr, {}, job.min_cost);
+    jobs_->post([this, deliver, job = std::move(job)]() mutable -> WorkerPool::Finish {
+      Promises promises(nullptr, {}, std::max(job.min_cost, Duration::zero()));
       deliver(compute(job, promises).first);
       jobs_running_.fetch_sub(1);
+      return {};
     });
   }
 }

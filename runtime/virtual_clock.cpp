@@ -43,18 +43,13 @@ void VirtualClock::promise_job(const JobTicket& ticket, Duration cost) {
     if (it == job_earliest_.end() || earliest <= it->second) {
       return;
     }
-    const Key before = *running_jobs_.begin();
+    const bool was_blocked = blocked(limit_);
     running_jobs_.erase(Key{it->second, ticket.seq});
     running_jobs_.insert(Key{earliest, ticket.seq});
     it->second = earliest;
-    // Wake a waiting step() only if it can now go on: the earliest event became safe, or every
-    // running job is now past the limit it waits for. A job promises often; most promises change
+    // Wake a waiting step() only if it can now go on. A job promises often; most promises change
     // nothing for anyone, and a wake-up costs the job a system call.
-    const Key& after = *running_jobs_.begin();
-    const bool unblocks =
-        after != before &&
-        ((!events_.empty() && events_.begin()->first < after) || after.at > limit_);
-    if (!unblocks) {
+    if (!was_blocked || blocked(limit_)) {
       return;
     }
     ++changes_;
@@ -83,6 +78,20 @@ void VirtualClock::interrupt() {
   changed_.notify_all();
 }
 
+bool VirtualClock::event_safe() const {
+  return !events_.empty() &&
+         (running_jobs_.empty() || events_.begin()->first < *running_jobs_.begin());
+}
+
+bool VirtualClock::blocked(Time limit) const {
+  if (running_jobs_.empty() || event_safe()) {
+    return false;
+  }
+  // A running job may deliver first; unless even that is past the limit (and so is every event).
+  return running_jobs_.begin()->at <= limit ||
+         (!events_.empty() && events_.begin()->first.at <= limit);
+}
+
 VirtualClock::Step VirtualClock::step(Time limit, const std::function<bool()>& help) {
   std::unique_lock lock(mutex_);
   limit_ = limit;
@@ -94,9 +103,7 @@ VirtualClock::Step VirtualClock::step(Time limit, const std::function<bool()>& h
     if (events_.empty() && running_jobs_.empty()) {
       return Step::quiescent;
     }
-    const bool event_safe = !events_.empty() && (running_jobs_.empty() ||
-                                                 events_.begin()->first < *running_jobs_.begin());
-    if (event_safe) {
+    if (event_safe()) {
       auto first = events_.begin();
       if (first->first.at > limit) {
         now_.store(std::max(limit, now()).count(), std::memory_order_release);
@@ -110,9 +117,9 @@ VirtualClock::Step VirtualClock::step(Time limit, const std::function<bool()>& h
       fire();
       return Step::fired;
     }
-    // A running job may deliver first. If even that is past the limit, stop at the limit.
-    const Time earliest = running_jobs_.begin()->at;
-    if (earliest > limit && (events_.empty() || events_.begin()->first.at > limit)) {
+    // No event is safe: a running job may deliver first. If even that is past the limit, stop at
+    // the limit.
+    if (!blocked(limit)) {
       now_.store(std::max(limit, now()).count(), std::memory_order_release);
       return Step::reached_limit;
     }

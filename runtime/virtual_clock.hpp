@@ -54,6 +54,12 @@ private:
     auto operator<=>(const Key&) const = default;
   };
 
+  // Under mutex_. The earliest event is below every running job's earliest delivery.
+  bool event_safe() const;
+  // Under mutex_. step(limit) can only wait, for a running job that may deliver first: a job
+  // runs, no event is safe, and the job or the earliest event is within the limit.
+  bool blocked(Time limit) const;
+
   mutable std::mutex mutex_;
   std::condition_variable changed_;
   std::map<Key, std::function<void()>> events_;

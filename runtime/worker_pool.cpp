@@ -22,7 +22,7 @@ WorkerPool::~WorkerPool() {
   }
 }
 
-void WorkerPool::post(std::function<void()> work) {
+void WorkerPool::post(Work work) {
   {
     std::lock_guard lock(mutex_);
     queue_.push_back(std::move(work));
@@ -31,7 +31,7 @@ void WorkerPool::post(std::function<void()> work) {
 }
 
 bool WorkerPool::run_one() {
-  std::function<void()> work;
+  Work work;
   {
     std::lock_guard lock(mutex_);
     if (queue_.size() <= available_) {
@@ -40,13 +40,15 @@ bool WorkerPool::run_one() {
     work = std::move(queue_.front());
     queue_.pop_front();
   }
-  work();
+  if (const Finish finish = work()) {
+    finish();
+  }
   return true;
 }
 
 void WorkerPool::serve() {
   for (;;) {
-    std::function<void()> work;
+    Work work;
     {
       std::unique_lock lock(mutex_);
       ready_.wait(lock, [&] { return closing_ || !queue_.empty(); });
@@ -57,9 +59,14 @@ void WorkerPool::serve() {
       queue_.pop_front();
       --available_;
     }
-    work();
-    std::lock_guard lock(mutex_);
-    ++available_;
+    const Finish finish = work();
+    {
+      std::lock_guard lock(mutex_);
+      ++available_;
+    }
+    if (finish) {
+      finish();
+    }
   }
 }
 

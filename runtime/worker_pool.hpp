@@ -17,7 +17,11 @@ public:
   WorkerPool(const WorkerPool&) = delete;
   WorkerPool& operator=(const WorkerPool&) = delete;
 
-  void post(std::function<void()> work);
+  // Work, and what to do once the thread that ran it counts as free again (may be empty): a
+  // job's result is announced there, so that whoever it wakes finds the thread available.
+  using Finish = std::function<void()>;
+  using Work = std::function<Finish()>;
+  void post(Work work);
   // Runs the oldest queued work on the calling thread if no idle pool thread is about to take it;
   // says whether it did. How a thread that would otherwise wait lends a hand (with 0 threads, it
   // does all the work) without taking work from a pool thread that is waking up for it.
@@ -28,7 +32,7 @@ private:
 
   std::mutex mutex_;
   std::condition_variable ready_;
-  std::deque<std::function<void()>> queue_;
+  std::deque<Work> queue_;
   bool closing_ = false;
   std::size_t available_ = 0; // pool threads not running work (waiting, or not yet started)
   std::vector<std::thread> threads_;

@@ -84,7 +84,10 @@ const Command& evolve_command() {
        {
            {"generations", "N", "generations to run", "30"},
            {"seed", "S", "run seed: every random stream derives from it", "1"},
-           {"threads", "T", "worker threads for the evaluations (0: all hardware threads)", "0"},
+           {"threads", "T",
+            "threads at work, the event loop's included: it runs evaluations too whenever it "
+            "would wait for one (0: all hardware threads)",
+            "0"},
            {"config", "FILE", "text-format adea.proto.Config (see proto/adea/config.proto)", ""},
            {"set", "PATH=VALUE", "override one config field, e.g. ga.mutation_rate=0.2", "", true},
            {"json", "", "print one JSON object (generations, best_genome, ...) instead", ""},

@@ -90,7 +90,10 @@ const Command& swarm_command() {
            {"generations", "G", "generations every robot runs", "30"},
            {"seed", "S", "run seed: every random stream derives from it", "1"},
            {"out", "DIR", "where results.sqlite is written (required)", ""},
-           {"threads", "T", "worker threads (0: all hardware threads)", "0"},
+           {"threads", "T",
+            "threads at work (0: all hardware threads); under the virtual clock the event "
+            "loop's thread is one of them and runs evaluations whenever it would wait for one",
+            "0"},
            {"clock", "virtual|real",
             "virtual: discrete-event time, each robot's generation costs steps/sim_rate; real: "
             "wall time, the GAs as fast as the host allows",

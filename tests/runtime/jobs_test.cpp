@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <thread>
 
 namespace adea::runtime::testing {
@@ -238,6 +239,40 @@ TEST(Jobs, WithOneThreadTheEventLoopRunsTheJobs) {
   EXPECT_EQ(rt.run_until_quiescent(), RunResult::quiescent);
   EXPECT_EQ(ran_on, std::vector<std::thread::id>(3, std::this_thread::get_id()));
   EXPECT_EQ(rt.now(), Time(1s));
+}
+
+// One job at a time, each submitted when the last one's result arrives: the worker announces a
+// result only once it is free again, so the event loop, woken by the result, leaves the next job
+// to it instead of running it itself (and holding the clock still meanwhile).
+class Chain : public Actor {
+public:
+  Chain(std::vector<std::thread::id>* ran_on, int jobs) : ran_on_(ran_on), left_(jobs) {
+    on<Int64Value>([this](Int64Value&&, Context& ctx) { next(ctx); });
+  }
+  void started(Context& ctx) override { next(ctx); }
+
+private:
+  void next(Context& ctx) {
+    if (left_-- == 0) {
+      return;
+    }
+    ctx.submit([ran_on = ran_on_] {
+      ran_on->push_back(std::this_thread::get_id()); // one job at a time: no race
+      return JobOutput{box(i64(0)), 1s};
+    });
+  }
+  std::vector<std::thread::id>* ran_on_;
+  int left_;
+};
+
+TEST(Jobs, TheEventLoopLeavesJobsToAnIdleWorker) {
+  Runtime rt({.threads = 2});
+  std::vector<std::thread::id> ran_on;
+  rt.spawn<Chain>("chain", {}, &ran_on, 200);
+  rt.run_until_quiescent();
+  ASSERT_EQ(ran_on.size(), 200u);
+  EXPECT_EQ(std::count(ran_on.begin(), ran_on.end(), std::this_thread::get_id()), 0);
+  EXPECT_EQ(rt.now(), Time(200s));
 }
 
 class Failing : public Actor {

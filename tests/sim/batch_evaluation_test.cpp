@@ -220,10 +220,10 @@ TEST(BatchEvaluation, ProgressIsALowerBoundThatOnlyGrows) {
     ASSERT_FALSE(reports.empty());
     EXPECT_TRUE(std::is_sorted(reports.begin(), reports.end()));
     EXPECT_LE(reports.back(), total);
-    if (count > 1) { // lanes: a report every 32 batch steps; the avoider runs ~1000 steps
-      EXPECT_GE(reports.size(), 20u);
-      EXPECT_GE(reports.back(), total / 2);
-    }
+    // At least one report per genome (the scalar path, for one genome or a host without AVX,
+    // reports as each ends; the lanes every 32 batch steps), and the last one not far short.
+    EXPECT_GE(reports.size(), count);
+    EXPECT_GE(reports.back(), total / 2);
   }
 }
 
