@@ -58,25 +58,34 @@ std::uint64_t evaluate_chunk(const sim::Model& model,
   return steps_of(sim::evaluate_tasks(model, std::span(tasks).subspan(first, count)));
 }
 
+// Runs body(0) on the calling thread and body(1..threads-1) on new ones, as the runtime does
+// (its event loop's thread is one of its threads), then waits for them all. On these machines
+// the same work ran at times 40 % slower on one thread than on another, so that 1-thread
+// figures compare best when they come from the same thread.
+void on_threads(unsigned threads, const std::function<void(unsigned)>& body) {
+  std::vector<std::thread> pool;
+  for (unsigned t = 1; t < threads; ++t) {
+    pool.emplace_back(body, t);
+  }
+  body(0);
+  for (auto& t : pool) {
+    t.join();
+  }
+}
+
 // The bare embedded loop at its fastest, no actors: `threads` plain threads taking chunks of
 // kStreamChunk tasks from a shared counter, each chunk streamed through the batch's lanes.
 Work bare_stream(const sim::Model& model, const std::vector<actors::EvaluationTask>& tasks,
                  unsigned threads) {
   std::atomic<std::size_t> next{0};
   std::atomic<std::uint64_t> steps{0};
-  std::vector<std::thread> pool;
-  for (unsigned t = 0; t < threads; ++t) {
-    pool.emplace_back([&] {
-      std::uint64_t mine = 0;
-      for (std::size_t first; (first = next.fetch_add(kStreamChunk)) < tasks.size();) {
-        mine += evaluate_chunk(model, tasks, first, std::min(kStreamChunk, tasks.size() - first));
-      }
-      steps += mine;
-    });
-  }
-  for (auto& t : pool) {
-    t.join();
-  }
+  on_threads(threads, [&](unsigned) {
+    std::uint64_t mine = 0;
+    for (std::size_t first; (first = next.fetch_add(kStreamChunk)) < tasks.size();) {
+      mine += evaluate_chunk(model, tasks, first, std::min(kStreamChunk, tasks.size() - first));
+    }
+    steps += mine;
+  });
   return {tasks.size(), steps.load(), 0.0};
 }
 
@@ -92,25 +101,19 @@ Work bare_generations(const sim::Model& model,
     evaluations += g.size();
   }
   std::barrier sync(static_cast<std::ptrdiff_t>(threads));
-  std::vector<std::thread> pool;
-  for (unsigned t = 0; t < threads; ++t) {
-    pool.emplace_back([&, t] {
-      std::uint64_t mine = 0;
-      for (const auto& g : generations) {
-        const auto chunk = static_cast<std::size_t>(
-            sim::chunk_size(static_cast<int>(g.size()), static_cast<int>(threads)));
-        const std::size_t first = t * chunk;
-        if (first < g.size()) {
-          mine += evaluate_chunk(model, g, first, std::min(chunk, g.size() - first));
-        }
-        sync.arrive_and_wait();
+  on_threads(threads, [&](unsigned t) {
+    std::uint64_t mine = 0;
+    for (const auto& g : generations) {
+      const auto chunk = static_cast<std::size_t>(
+          sim::chunk_size(static_cast<int>(g.size()), static_cast<int>(threads)));
+      const std::size_t first = t * chunk;
+      if (first < g.size()) {
+        mine += evaluate_chunk(model, g, first, std::min(chunk, g.size() - first));
       }
-      steps += mine;
-    });
-  }
-  for (auto& t : pool) {
-    t.join();
-  }
+      sync.arrive_and_wait();
+    }
+    steps += mine;
+  });
   return {evaluations, steps.load(), 0.0};
 }
 
@@ -183,19 +186,13 @@ int run(const cli::ParsedOptions& options) {
        [&](unsigned t) {
          std::vector<Work> works(t);
          std::vector<std::exception_ptr> errors(t);
-         std::vector<std::thread> pool;
-         for (unsigned k = 0; k < t; ++k) {
-           pool.emplace_back([&, k] {
-             try {
-               works[k] = swarm8(config, k + 1, 1);
-             } catch (...) {
-               errors[k] = std::current_exception();
-             }
-           });
-         }
-         for (auto& th : pool) {
-           th.join();
-         }
+         on_threads(t, [&](unsigned k) {
+           try {
+             works[k] = swarm8(config, k + 1, 1);
+           } catch (...) { // kept until every thread is joined
+             errors[k] = std::current_exception();
+           }
+         });
          Work w;
          for (unsigned k = 0; k < t; ++k) {
            if (errors[k]) {
