@@ -72,11 +72,14 @@ TEST(Jobs, JobsSubmittedAtOneInstantRunInParallel) {
 }
 
 // A job that can finish only after a timer at 1 s has fired: possible only because it declared
-// min_cost = 5 s, which lets the clock advance to 1 s while the job still runs.
+// min_cost = 5 s, or because once started it promised a cost of 5 s (JobProgress); either lets
+// the clock advance to 1 s while the job still runs.
+enum class Foresight { min_cost, promise };
+
 class Lookahead : public Actor {
 public:
-  Lookahead(std::atomic<bool>* timer_fired, std::vector<std::int64_t>* log)
-      : fired_(timer_fired), log_(log) {
+  Lookahead(std::atomic<bool>* timer_fired, std::vector<std::int64_t>* log, Foresight how)
+      : fired_(timer_fired), log_(log), how_(how) {
     on<Int64Value>([log](Int64Value&& m, Context& ctx) {
       log->push_back(m.value());
       log->push_back(ms(ctx.now()));
@@ -87,27 +90,34 @@ public:
       log->push_back(ms(c.now()));
       fired->store(true);
     });
+    const bool promise = how_ == Foresight::promise;
     ctx.submit(
-        [fired = fired_] {
+        [fired = fired_, promise](JobProgress& progress) {
+          if (promise) {
+            progress.at_least(2s);
+            progress.at_least(5s);
+            progress.at_least(3s); // a smaller promise changes nothing
+          }
           const auto give_up = std::chrono::steady_clock::now() + 5s;
           while (!fired->load() && std::chrono::steady_clock::now() < give_up) {
             std::this_thread::sleep_for(1ms);
           }
           return JobOutput{box(i64(fired->load() ? 1 : 0)), 6s};
         },
-        5s);
+        promise ? 0s : 5s);
   }
 
 private:
   std::atomic<bool>* fired_;
   std::vector<std::int64_t>* log_;
+  Foresight how_;
 };
 
 TEST(Jobs, MinCostLetsTheClockAdvanceWhileAJobRuns) {
   Runtime rt({.threads = 2}); // the event loop's thread and one worker
   std::atomic<bool> fired{false};
   std::vector<std::int64_t> log;
-  rt.spawn<Lookahead>("lookahead", {}, &fired, &log);
+  rt.spawn<Lookahead>("lookahead", {}, &fired, &log, Foresight::min_cost);
   rt.run_until_quiescent();
   EXPECT_EQ(log, (std::vector<std::int64_t>{1000, 1, 6000}));
 }
@@ -148,44 +158,11 @@ TEST(Jobs, ClockDoesNotPassAnInstantARunningJobCouldStillReach) {
   EXPECT_EQ(log, (std::vector<std::string>{"timer, job done: yes", "job@2000"}));
 }
 
-// The same without min_cost: the job promises 5 s once it has started, and that promise alone
-// lets the clock reach the timer at 1 s while the job still runs.
-class Promising : public Actor {
-public:
-  Promising(std::atomic<bool>* timer_fired, std::vector<std::int64_t>* log)
-      : fired_(timer_fired), log_(log) {
-    on<Int64Value>([log](Int64Value&& m, Context& ctx) {
-      log->push_back(m.value());
-      log->push_back(ms(ctx.now()));
-    });
-  }
-  void started(Context& ctx) override {
-    ctx.after(1s, [fired = fired_, log = log_](Context& c) {
-      log->push_back(ms(c.now()));
-      fired->store(true);
-    });
-    ctx.submit([fired = fired_](JobProgress& progress) {
-      progress.at_least(2s);
-      progress.at_least(5s);
-      progress.at_least(3s); // a smaller promise changes nothing
-      const auto give_up = std::chrono::steady_clock::now() + 5s;
-      while (!fired->load() && std::chrono::steady_clock::now() < give_up) {
-        std::this_thread::sleep_for(1ms);
-      }
-      return JobOutput{box(i64(fired->load() ? 1 : 0)), 6s};
-    });
-  }
-
-private:
-  std::atomic<bool>* fired_;
-  std::vector<std::int64_t>* log_;
-};
-
 TEST(Jobs, APromiseMadeWhileRunningLetsTheClockAdvance) {
   Runtime rt({.threads = 2});
   std::atomic<bool> fired{false};
   std::vector<std::int64_t> log;
-  rt.spawn<Promising>("promising", {}, &fired, &log);
+  rt.spawn<Lookahead>("promising", {}, &fired, &log, Foresight::promise);
   rt.run_until_quiescent();
   EXPECT_EQ(log, (std::vector<std::int64_t>{1000, 1, 6000}));
 }
