@@ -59,8 +59,12 @@ void SimPool::evaluate(proto::EvaluateGeneration&& request, runtime::Context& ct
         return paced ? runtime::from_seconds(static_cast<double>(steps) / rate)
                      : runtime::Duration::zero();
       };
-      const auto results = sim::evaluate_batch(
-          *model, genomes, seeds, [&](std::uint64_t steps) { progress.at_least(cost_of(steps)); });
+      // Unpaced, every cost is zero: nothing to promise.
+      const sim::StepsProgress promise =
+          paced
+              ? sim::StepsProgress([&](std::uint64_t steps) { progress.at_least(cost_of(steps)); })
+              : sim::StepsProgress();
+      const auto results = sim::evaluate_batch(*model, genomes, seeds, promise);
       proto::GenerationEvaluated part;
       std::uint64_t steps = 0;
       for (int l = 0; l < count; ++l) {
@@ -72,6 +76,7 @@ void SimPool::evaluate(proto::EvaluateGeneration&& request, runtime::Context& ct
         outcome->set_aborted(r.aborted);
         steps += r.steps_run;
       }
+      part.set_simulated_steps(steps); // the chunk's; collect() adds up the chunks
       return runtime::JobOutput{runtime::box(std::move(part)), cost_of(steps)};
     });
   }
@@ -82,9 +87,9 @@ void SimPool::evaluate(proto::EvaluateGeneration&& request, runtime::Context& ct
 }
 
 void SimPool::collect(proto::GenerationEvaluated&& chunk, runtime::Context& ctx) {
+  answer_.set_simulated_steps(answer_.simulated_steps() + chunk.simulated_steps());
   for (auto& outcome : *chunk.mutable_outcomes()) {
     const auto index = outcome.index();
-    answer_.set_simulated_steps(answer_.simulated_steps() + outcome.steps_run());
     *answer_.mutable_outcomes(static_cast<int>(index)) = std::move(outcome);
   }
   if (--outstanding_ != 0) {

@@ -334,13 +334,15 @@ RunResult Runtime::run_virtual(Time until) {
   if (!static_cast<LocalFiberHost&>(*host_).on_owner_thread()) {
     throw std::logic_error("virtual clock: run on the thread that created the runtime");
   }
+  // While the clock waits for a job, this thread runs a queued one.
+  const std::function<bool()> help = [this] { return jobs_->run_one(); };
   for (;;) {
     settle();
     check_fatal();
     if (stop_requested_.exchange(false)) {
       return RunResult::stopped;
     }
-    switch (vclock_->step(until, [this] { return jobs_->run_one(); })) {
+    switch (vclock_->step(until, help)) {
     case VirtualClock::Step::fired:
     case VirtualClock::Step::interrupted:
       continue;
