@@ -5,33 +5,47 @@
 namespace adea::actors {
 
 Recorder::Recorder(RecorderConfig config) : config_(std::move(config)) {
+  if (config_.db && config_.write_in_background) {
+    writer_ = std::make_unique<DbWriter>(config_.db);
+  }
   on<proto::GenerationReport>([this](proto::GenerationReport&& m, runtime::Context&) {
-    if (config_.db) {
-      config_.db->add_generation(config_.run, m);
-      config_.db->commit();
-    }
+    const auto report = std::make_shared<const proto::GenerationReport>(std::move(m));
+    write(
+        [report, run = config_.run](ResultsDb& db) {
+          db.add_generation(run, *report);
+          db.commit();
+        },
+        /*commits=*/true);
     if (config_.on_generation) {
-      config_.on_generation(m);
+      config_.on_generation(*report);
     }
   });
   on<proto::Reception>([this](proto::Reception&& m, runtime::Context&) {
-    if (config_.db) {
-      config_.db->add_reception(config_.run, m);
-    }
+    write([m = std::move(m), run = config_.run](ResultsDb& db) { db.add_reception(run, m); });
   });
   on<proto::Injection>([this](proto::Injection&& m, runtime::Context&) {
-    if (config_.db) {
-      config_.db->add_injection(config_.run, m);
-    }
+    write([m = std::move(m), run = config_.run](ResultsDb& db) { db.add_injection(run, m); });
   });
   on<proto::EvolutionFinished>([this](proto::EvolutionFinished&&, runtime::Context& ctx) {
     if (++finished_ == config_.robots) {
-      if (config_.db) {
-        config_.db->commit();
+      write([](ResultsDb& db) { db.commit(); }, /*commits=*/true);
+      if (writer_) {
+        writer_->flush(); // the run is over only once its rows are in the file
       }
       ctx.runtime().request_stop();
     }
   });
+}
+
+void Recorder::write(DbWriter::Write w, bool commits) {
+  if (!config_.db) {
+    return;
+  }
+  if (writer_) {
+    writer_->post(std::move(w), commits);
+  } else {
+    w(*config_.db);
+  }
 }
 
 } // namespace adea::actors

@@ -1,10 +1,13 @@
 #pragma once
 // The results recorder: every report of a run goes through this actor into the results database.
 // It commits once per generation reported, so a killed run leaves a valid database holding every
-// generation it had reported (and the receptions and injections up to it).
+// generation it had written (and the receptions and injections up to it). With
+// write_in_background the writes go through a DbWriter, on a thread of its own; once every robot
+// has finished, the recorder waits for them before it asks the run to stop.
 #include <functional>
 #include <memory>
 
+#include "actors/db_writer.hpp"
 #include "actors/results_db.hpp"
 #include "adea/evolution.pb.h"
 #include "adea/records.pb.h"
@@ -17,6 +20,7 @@ struct RecorderConfig {
   std::uint32_t run = 0;
   std::uint32_t robots = 0; // when all of them have finished, the run is asked to stop
   std::function<void(const proto::GenerationReport&)> on_generation;
+  bool write_in_background = false; // db's writes on a thread of their own (DbWriter)
 };
 
 class Recorder : public runtime::Actor {
@@ -24,7 +28,12 @@ public:
   explicit Recorder(RecorderConfig config);
 
 private:
+  // To db, inline or through writer_; `commits`: the write ends a transaction (the writer is
+  // woken).
+  void write(DbWriter::Write w, bool commits = false);
+
   RecorderConfig config_;
+  std::unique_ptr<DbWriter> writer_;
   std::uint32_t finished_ = 0;
 };
 

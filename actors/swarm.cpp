@@ -53,14 +53,17 @@ SwarmSummary run_swarm(const SwarmOptions& o) {
   SwarmSummary summary;
   const auto recorder = rt.spawn("recorder", [&] {
     return std::make_unique<Recorder>(
-        RecorderConfig{db, o.run, o.robots, [&](const proto::GenerationReport& r) {
+        RecorderConfig{db, o.run, o.robots,
+                       [&](const proto::GenerationReport& r) {
                          ++summary.generations;
                          summary.evaluations += static_cast<std::uint64_t>(r.outcomes_size());
                          summary.simulated_steps += r.simulated_steps();
                          if (o.on_generation) {
                            o.on_generation(r);
                          }
-                       }});
+                       },
+                       // With a second thread, SQLite works beside the event loop (DbWriter).
+                       /*write_in_background=*/rt.threads() > 1});
   });
 
   std::vector<std::shared_ptr<hal::VirtualPort>> ports;

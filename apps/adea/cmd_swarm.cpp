@@ -92,7 +92,8 @@ const Command& swarm_command() {
            {"out", "DIR", "where results.sqlite is written (required)", ""},
            {"threads", "T",
             "threads at work (0: all hardware threads); under the virtual clock the event "
-            "loop's thread is one of them and runs evaluations whenever it would wait for one",
+            "loop's thread is one of them and runs evaluations whenever it would wait for one; "
+            "from 2 on, one more thread writes the results database beside them",
             "0"},
            {"clock", "virtual|real",
             "virtual: discrete-event time, each robot's generation costs steps/sim_rate; real: "

@@ -1,7 +1,12 @@
 // The results database: every row type read back exactly with plain SQL, commit boundaries
 // surviving a process that dies mid-transaction, appending on reopen, clear errors, and the
-// resume helpers (last_generations, delete_run).
+// resume helpers (last_generations, delete_run); the background writer (DbWriter) keeping the
+// order, writing what is queued, and failing the recorder, hence the run, on a failed write.
 #include "actors/results_db.hpp"
+
+#include "actors/db_writer.hpp"
+#include "actors/recorder.hpp"
+#include "runtime/runtime.hpp"
 
 #include <gtest/gtest.h>
 
@@ -511,6 +516,99 @@ TEST_F(ResultsDbTest, HundredThousandReceptionsInOneCommitAreFast) {
 #endif
   Reader rd(file());
   EXPECT_EQ(rd.count("receptions"), kRows);
+}
+
+// Receptions posted with increasing times come back in that order, all of them, once flushed.
+TEST_F(ResultsDbTest, BackgroundWriterAppliesWritesInTheOrderPosted) {
+  auto db = std::make_shared<ResultsDb>(ResultsDb::open(dir()));
+  constexpr int kRows = 5000;
+  DbWriter writer(db);
+  for (int k = 0; k < kRows; ++k) {
+    writer.post([k](ResultsDb& d) {
+      d.add_reception(0, reception(0.001 * k, 0, 1, static_cast<std::uint32_t>(k % 10), 0.5f));
+    });
+    if (k % 1000 == 999) {
+      writer.post([](ResultsDb& d) { d.commit(); });
+    }
+  }
+  writer.flush();
+  Reader rd(file());
+  const auto rows = rd.query("SELECT t, gene_index FROM receptions ORDER BY rowid");
+  ASSERT_EQ(rows.size(), static_cast<std::size_t>(kRows));
+  for (int k = 0; k < kRows; ++k) {
+    ASSERT_EQ(rows[static_cast<std::size_t>(k)].d(0), 0.001 * k) << "row " << k;
+    ASSERT_EQ(rows[static_cast<std::size_t>(k)].i(1), k % 10) << "row " << k;
+  }
+}
+
+// The first write that throws ends the writing: flush() and every later post() rethrow it, and
+// nothing posted after it reaches the file.
+TEST_F(ResultsDbTest, BackgroundWriterStopsAtTheFirstFailureAndRethrowsIt) {
+  auto db = std::make_shared<ResultsDb>(ResultsDb::open(dir()));
+  {
+    DbWriter writer(db);
+    writer.post([](ResultsDb& d) {
+      d.add_generation(0, report(0, 0));
+      d.commit();
+    });
+    writer.post([](ResultsDb& d) { d.add_generation(0, report(0, 0)); }); // a duplicate
+    writer.post([](ResultsDb& d) {
+      d.add_generation(0, report(0, 1));
+      d.commit();
+    });
+    try {
+      writer.flush();
+      FAIL() << "flush() returned after a failed write";
+    } catch (const std::runtime_error& e) {
+      EXPECT_NE(std::string(e.what()).find("UNIQUE constraint failed"), std::string::npos) << e.what();
+    }
+    EXPECT_THROW(writer.post([](ResultsDb& d) { d.commit(); }), std::runtime_error);
+    EXPECT_THROW(writer.flush(), std::runtime_error);
+  }
+  db.reset();
+  Reader rd(file());
+  EXPECT_EQ(rd.count("generations"), 1);
+}
+
+// Closing the writer without a flush still writes everything queued, in order.
+TEST_F(ResultsDbTest, BackgroundWriterWritesWhatIsQueuedBeforeItCloses) {
+  auto db = std::make_shared<ResultsDb>(ResultsDb::open(dir()));
+  {
+    DbWriter writer(db);
+    for (std::uint32_t g = 0; g < 20; ++g) {
+      writer.post([g](ResultsDb& d) {
+        d.add_generation(0, report(0, g));
+        d.commit();
+      });
+    }
+  }
+  Reader rd(file());
+  EXPECT_EQ(rd.count("generations"), 20);
+  EXPECT_EQ(rd.count("evaluations"), 60);
+}
+
+// A recorder writing in the background fails as one writing inline would: a write that throws
+// (here a generation reported twice) fails the run, at the latest when the recorder waits for its
+// writes once every robot has finished.
+TEST_F(ResultsDbTest, ARecorderWritingInBackgroundFailsTheRunOnAFailedWrite) {
+  auto db = std::make_shared<ResultsDb>(ResultsDb::open(dir()));
+  runtime::Runtime rt({.clock = runtime::ClockKind::virtual_time, .threads = 2});
+  const auto recorder = rt.spawn("recorder", [db] {
+    return std::make_unique<Recorder>(RecorderConfig{db, 0, 1, {}, true});
+  });
+  rt.send(recorder, report(0, 0));
+  rt.send(recorder, report(0, 0));
+  rt.send(recorder, proto::EvolutionFinished{});
+  try {
+    rt.run_until_quiescent();
+    FAIL() << "the run ended normally after a failed write";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("UNIQUE constraint failed"), std::string::npos) << e.what();
+  }
+  rt.shutdown();
+  db.reset();
+  Reader rd(file());
+  EXPECT_EQ(rd.count("generations"), 1);
 }
 
 } // namespace
