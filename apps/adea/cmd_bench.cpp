@@ -2,6 +2,7 @@
 // of work; the cases run in interleaved rounds after a warm-up round, figures are medians over
 // the rounds and ratios medians of the ratios within a round.
 #include <sys/resource.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <atomic>
@@ -10,6 +11,7 @@
 #include <cmath>
 #include <cstdio>
 #include <exception>
+#include <filesystem>
 #include <fstream>
 #include <functional>
 #include <thread>
@@ -117,16 +119,37 @@ Work bare_generations(const sim::Model& model,
   return {evaluations, steps.load(), 0.0};
 }
 
-// An 8-robot adea swarm of 30 generations under the virtual clock, recording nothing.
-Work swarm8(const proto::Config& config, std::uint64_t seed, unsigned threads) {
+// An 8-robot adea swarm of 30 generations under the virtual clock, recording nothing (or into
+// out_dir's results database, as adea swarm --out does).
+Work swarm8(const proto::Config& config, std::uint64_t seed, unsigned threads,
+            const std::string& out_dir = {}) {
   actors::SwarmOptions o;
   o.config = config;
   o.robots = 8;
   o.generations = kGenerations;
   o.seed = seed;
   o.threads = threads;
+  o.out_dir = out_dir;
   const auto s = actors::run_swarm(o);
   return Work{s.evaluations, s.simulated_steps, s.virtual_time_s};
+}
+
+// swarm8 writing its results database as adea swarm does, into a fresh directory under the
+// system's temporary directory, removed afterwards.
+Work swarm8_db(const proto::Config& config, unsigned threads) {
+  namespace fs = std::filesystem;
+  const fs::path dir = fs::temp_directory_path() / ("adea_bench_" + std::to_string(::getpid()));
+  struct Removed {
+    fs::path dir;
+    ~Removed() {
+      std::error_code ignored;
+      fs::remove_all(dir, ignored);
+    }
+  } removed{dir};
+  fs::remove_all(dir); // a database left by an earlier run would refuse the same generations
+  Work w = swarm8(config, 1, threads, dir.string());
+  w.virtual_s = 0.0; // the virtual-to-wall figure is swarm8's
+  return w;
 }
 
 double median(std::vector<double> v) {
@@ -181,6 +204,7 @@ int run(const cli::ParsedOptions& options) {
          return w;
        }},
       {"swarm8", [&](unsigned t) { return swarm8(config, 1, t); }},
+      {"swarm8_db", [&](unsigned t) { return swarm8_db(config, t); }},
       // What `adea experiment` does with the threads: whole runs side by side, one per thread.
       {"swarm8_runs",
        [&](unsigned t) {
@@ -354,7 +378,8 @@ const Command& bench_command() {
        "actors, the batched evaluator; bare_full: full-length evaluations; bare_mix: a GA run's "
        "real mix, generation by generation in the simulation pool's batches; bare_mix_stream: "
        "the same mix streamed through the lanes), adea evolve's pipeline, an 8-robot adea "
-       "swarm under the virtual clock (swarm8), and as many such swarms side by side as there "
+       "swarm under the virtual clock (swarm8; swarm8_db: writing its results database, as adea "
+       "swarm does), and as many such swarms side by side as there "
        "are threads, one thread each, as adea experiment runs them (swarm8_runs), each on 1 and "
        "on all hardware threads. The cases run in "
        "interleaved rounds of a fixed amount of work; figures are medians over rounds, ratios "

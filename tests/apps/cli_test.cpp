@@ -58,6 +58,9 @@ TEST(Cli, BenchJsonHasTheContractFields) {
     if (result.name() == "swarm8_runs") {
       swarm_runs_evaluations[result.threads()] = result.evaluations() / result.runs_per_repeat();
     }
+    if (result.name() == "swarm8_db") { // one swarm, as swarm8, its database written and removed
+      EXPECT_EQ(result.evaluations() / result.runs_per_repeat(), 2400u);
+    }
     EXPECT_GT(result.evaluations_per_hour(), 0.0) << result.name();
     EXPECT_GT(result.robot_steps_per_s(), 0.0) << result.name();
     EXPECT_GE(result.repeats(), 3u) << result.name();
@@ -66,8 +69,8 @@ TEST(Cli, BenchJsonHasTheContractFields) {
   // One swarm (8 robots x 30 generations x 10 evaluations) per thread.
   EXPECT_EQ(swarm_runs_evaluations[1], 2400u);
   EXPECT_EQ(swarm_runs_evaluations[all], 2400u * all);
-  for (const char* name :
-       {"bare_full", "bare_mix", "bare_mix_stream", "evolve", "swarm8", "swarm8_runs"}) {
+  for (const char* name : {"bare_full", "bare_mix", "bare_mix_stream", "evolve", "swarm8",
+                           "swarm8_db", "swarm8_runs"}) {
     EXPECT_EQ(seen[name], (all > 1 ? std::set<unsigned>{1u, all} : std::set<unsigned>{1u})) << name;
     ASSERT_TRUE(report.speedup().contains(name)) << name;
     EXPECT_GT(report.speedup().at(name), 0.0) << name;
