@@ -14,12 +14,10 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
-#include <chrono>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
-#include <iostream>
 #include <random>
 #include <string>
 #include <vector>
@@ -488,34 +486,21 @@ TEST_F(ResultsDbTest, LastGenerationsPerRobotOfARun) {
   EXPECT_EQ(db.last_generations(1), run1);
 }
 
-TEST_F(ResultsDbTest, HundredThousandReceptionsInOneCommitAreFast) {
+// Every row of one large transaction lands. (How fast is bench_results_db's question.)
+TEST_F(ResultsDbTest, HundredThousandReceptionsInOneCommitAllLand) {
   auto db = ResultsDb::open(dir());
   std::mt19937 rng(1);
   std::uniform_real_distribution<float> gene(-1.0f, 1.0f);
   constexpr int kRows = 100000;
-  const auto t0 = std::chrono::steady_clock::now();
   for (int k = 0; k < kRows; ++k) {
     db.add_reception(0, reception(k * 0.031, static_cast<std::uint32_t>(k % 8),
                                   static_cast<std::uint32_t>((k + 1) % 8),
                                   static_cast<std::uint32_t>(k % 50), gene(rng)));
   }
-  const auto t1 = std::chrono::steady_clock::now();
   db.commit();
-  const auto t2 = std::chrono::steady_clock::now();
-  const double s = std::chrono::duration<double>(t2 - t0).count();
-  std::cout << "[ results  ] 100000 receptions + commit: " << s * 1e3 << " ms (inserts "
-            << std::chrono::duration<double, std::milli>(t1 - t0).count() << " ms, commit "
-            << std::chrono::duration<double, std::milli>(t2 - t1).count() << " ms)\n";
-  RecordProperty("receptions_100k_ms", std::to_string(s * 1e3));
-  // "Well under a second" on an idle core; the bound leaves room for a loaded machine while still
-  // catching a commit or a prepare per row.
-#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
-  (void)s; // sanitizers slow SQLite several-fold: the bound means nothing there
-#else
-  EXPECT_LT(s, 1.5);
-#endif
   Reader rd(file());
   EXPECT_EQ(rd.count("receptions"), kRows);
+  EXPECT_EQ(rd.count("receptions WHERE receiver = 0 AND sender = 7"), kRows / 8);
 }
 
 // Receptions posted with increasing times come back in that order, all of them, once flushed.
@@ -560,7 +545,8 @@ TEST_F(ResultsDbTest, BackgroundWriterStopsAtTheFirstFailureAndRethrowsIt) {
       writer.flush();
       FAIL() << "flush() returned after a failed write";
     } catch (const std::runtime_error& e) {
-      EXPECT_NE(std::string(e.what()).find("UNIQUE constraint failed"), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find("UNIQUE constraint failed"), std::string::npos)
+          << e.what();
     }
     EXPECT_THROW(writer.post([](ResultsDb& d) { d.commit(); }), std::runtime_error);
     EXPECT_THROW(writer.flush(), std::runtime_error);
@@ -603,7 +589,8 @@ TEST_F(ResultsDbTest, ARecorderWritingInBackgroundFailsTheRunOnAFailedWrite) {
     rt.run_until_quiescent();
     FAIL() << "the run ended normally after a failed write";
   } catch (const std::runtime_error& e) {
-    EXPECT_NE(std::string(e.what()).find("UNIQUE constraint failed"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("UNIQUE constraint failed"), std::string::npos)
+        << e.what();
   }
   rt.shutdown();
   db.reset();
