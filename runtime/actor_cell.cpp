@@ -258,10 +258,12 @@ TimerId ActorCell::add_timer(Duration delay, Duration period, std::function<void
 }
 
 TimerHandle ActorCell::arm(TimerId id, Time due) {
-  return runtime_.clock_->schedule(due, [weak = weak_from_this(), id] {
-    if (auto cell = weak.lock()) {
-      cell->runtime_.post(cell.get(), Envelope{EnvelopeKind::timer, id, nullptr, nullptr, {}, {}});
-    }
+  // A plain pointer, not a weak_ptr: a cell lives until the runtime's shutdown, and every way an
+  // actor ends (stop, failure, restart, shutdown) cancels its timers in clear_instance(), so no
+  // timer fires for a cell that is gone. Two words also fit in std::function's own storage: no
+  // allocation per timer.
+  return runtime_.clock_->schedule(due, [cell = this, id] {
+    cell->runtime_.post(cell, Envelope{EnvelopeKind::timer, id, nullptr, nullptr, {}, {}});
   });
 }
 

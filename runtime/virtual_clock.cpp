@@ -4,26 +4,73 @@
 
 namespace adea::runtime {
 
+std::uint32_t VirtualClock::take_slot(std::function<void()> fire, bool timer) {
+  std::uint32_t slot;
+  if (free_slots_.empty()) {
+    slot = static_cast<std::uint32_t>(slots_.size());
+    slots_.emplace_back();
+  } else {
+    slot = free_slots_.back();
+    free_slots_.pop_back();
+  }
+  Slot& s = slots_[slot];
+  s.fire = std::move(fire);
+  ++s.generation; // from 1: no handle is 0
+  s.live = true;
+  s.timer = timer;
+  return slot;
+}
+
+void VirtualClock::push_event(Key key, std::uint32_t slot) {
+  events_.push_back(Event{key, slot});
+  std::push_heap(events_.begin(), events_.end(), later);
+}
+
 TimerHandle VirtualClock::schedule(Time at, std::function<void()> fire) {
   std::lock_guard lock(mutex_);
-  const Key key{std::max(at, now()), next_seq_++};
-  events_.emplace(key, std::move(fire));
-  timers_.emplace(key.seq, key);
-  return key.seq;
+  const std::uint32_t slot = take_slot(std::move(fire), true);
+  ++live_timers_;
+  push_event(Key{std::max(at, now()), next_seq_++}, slot);
+  return (TimerHandle{slots_[slot].generation} << 32) | slot;
 }
 
 void VirtualClock::cancel(TimerHandle handle) {
   std::lock_guard lock(mutex_);
-  auto it = timers_.find(handle);
-  if (it != timers_.end()) {
-    events_.erase(it->second);
-    timers_.erase(it);
+  const auto slot = static_cast<std::uint32_t>(handle & 0xffffffffu);
+  if (slot >= slots_.size()) {
+    return;
+  }
+  Slot& s = slots_[slot];
+  if (s.timer && s.live && s.generation == static_cast<std::uint32_t>(handle >> 32)) {
+    s.live = false;
+    s.fire = nullptr; // what it holds goes now, not when the dead entry reaches the top
+    --live_timers_;
+    drop_dead_top();
   }
 }
 
 std::size_t VirtualClock::pending_timers() const {
   std::lock_guard lock(mutex_);
-  return timers_.size();
+  return live_timers_;
+}
+
+std::function<void()> VirtualClock::pop_top() {
+  std::pop_heap(events_.begin(), events_.end(), later);
+  const std::uint32_t slot = events_.back().slot;
+  events_.pop_back();
+  Slot& s = slots_[slot];
+  if (s.live && s.timer) {
+    --live_timers_;
+  }
+  s.live = false;
+  free_slots_.push_back(slot);
+  return std::move(s.fire);
+}
+
+void VirtualClock::drop_dead_top() {
+  while (!events_.empty() && dead(events_.front())) {
+    pop_top();
+  }
 }
 
 VirtualClock::JobTicket VirtualClock::begin_job(Duration min_cost) {
@@ -64,7 +111,7 @@ void VirtualClock::finish_job(const JobTicket& ticket, Duration cost, std::funct
     running_jobs_.erase(Key{it->second, ticket.seq});
     const Time at = std::max(ticket.submitted + cost, it->second);
     job_earliest_.erase(it);
-    events_.emplace(Key{at, ticket.seq}, std::move(fire));
+    push_event(Key{at, ticket.seq}, take_slot(std::move(fire), false));
     ++changes_;
   }
   changed_.notify_all();
@@ -80,7 +127,7 @@ void VirtualClock::interrupt() {
 
 bool VirtualClock::event_safe() const {
   return !events_.empty() &&
-         (running_jobs_.empty() || events_.begin()->first < *running_jobs_.begin());
+         (running_jobs_.empty() || events_.front().key < *running_jobs_.begin());
 }
 
 bool VirtualClock::blocked(Time limit) const {
@@ -89,7 +136,7 @@ bool VirtualClock::blocked(Time limit) const {
   }
   // A running job may deliver first; unless even that is past the limit (and so is every event).
   return running_jobs_.begin()->at <= limit ||
-         (!events_.empty() && events_.begin()->first.at <= limit);
+         (!events_.empty() && events_.front().key.at <= limit);
 }
 
 VirtualClock::Step VirtualClock::step(Time limit, const std::function<bool()>& help) {
@@ -104,15 +151,14 @@ VirtualClock::Step VirtualClock::step(Time limit, const std::function<bool()>& h
       return Step::quiescent;
     }
     if (event_safe()) {
-      auto first = events_.begin();
-      if (first->first.at > limit) {
+      if (events_.front().key.at > limit) {
         now_.store(std::max(limit, now()).count(), std::memory_order_release);
         return Step::reached_limit;
       }
-      std::function<void()> fire = std::move(first->second);
-      timers_.erase(first->first.seq);
-      now_.store(first->first.at.count(), std::memory_order_release);
-      events_.erase(first);
+      const Time at = events_.front().key.at;
+      std::function<void()> fire = pop_top();
+      drop_dead_top();
+      now_.store(at.count(), std::memory_order_release);
       lock.unlock();
       fire();
       return Step::fired;

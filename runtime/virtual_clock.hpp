@@ -14,6 +14,7 @@
 #include <map>
 #include <mutex>
 #include <set>
+#include <vector>
 
 namespace adea::runtime {
 
@@ -60,10 +61,38 @@ private:
   // runs, no event is safe, and the job or the earliest event is within the limit.
   bool blocked(Time limit) const;
 
+  // Pending events: a binary min-heap of (key, slot) on key; what an event does lives in its slot.
+  // A swarm fires some 20 events per tick: a heap of small plain entries in one vector allocates
+  // nothing per event and moves 24 bytes per level (a map allocated two nodes per timer). A
+  // cancelled timer stays in the heap, dead, until it reaches the top, where it is dropped unfired.
+  struct Event {
+    Key key;
+    std::uint32_t slot;
+  };
+  // A timer's handle is (generation << 32 | slot). A slot is reused once its event has left the
+  // heap, with the next generation, so a stale handle never cancels another timer.
+  struct Slot {
+    std::function<void()> fire;
+    std::uint32_t generation = 0;
+    bool live = false;  // scheduled, not yet fired or cancelled
+    bool timer = false; // a timer (cancellable, counted), not a job's result
+  };
+  static bool later(const Event& a, const Event& b) { return b.key < a.key; }
+  // Under mutex_ from here on.
+  std::uint32_t take_slot(std::function<void()> fire, bool timer);
+  void push_event(Key key, std::uint32_t slot);
+  bool dead(const Event& e) const { return !slots_[e.slot].live; }
+  // Takes the top event off the heap and frees its slot; returns what it does (empty if dead).
+  std::function<void()> pop_top();
+  // Drops dead events from the top, so that the top is always a live one.
+  void drop_dead_top();
+
   mutable std::mutex mutex_;
   std::condition_variable changed_;
-  std::map<Key, std::function<void()>> events_;
-  std::map<TimerHandle, Key> timers_;
+  std::vector<Event> events_; // the heap
+  std::vector<Slot> slots_;
+  std::vector<std::uint32_t> free_slots_;
+  std::size_t live_timers_ = 0;
   std::set<Key> running_jobs_;                 // each job's earliest possible delivery
   std::map<std::uint64_t, Time> job_earliest_; // the same, by job seq
   std::uint64_t changes_ = 0;                  // what may let a waiting step() go on
