@@ -37,9 +37,10 @@ void DbWriter::post(Write write, bool wake) {
 
 void DbWriter::flush() {
   std::unique_lock lock(mutex_);
-  woken_ = true;
+  ++flushing_;
   work_.notify_one();
   idle_.wait(lock, [&] { return failure_ || (queue_.empty() && !writing_); });
+  --flushing_;
   rethrow_failure();
 }
 
@@ -47,7 +48,7 @@ void DbWriter::serve() {
   std::deque<Write> batch;
   std::unique_lock lock(mutex_);
   for (;;) {
-    work_.wait(lock, [&] { return closing_ || (woken_ && !queue_.empty()); });
+    work_.wait(lock, [&] { return closing_ || (!queue_.empty() && (woken_ || flushing_ != 0)); });
     if (queue_.empty()) {
       return; // closing, and everything is written
     }

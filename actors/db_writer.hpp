@@ -5,8 +5,9 @@
 // gets the same statements in the same order as when written inline, so the same bytes.
 //
 // The first write that throws stops the writing: what was posted after it is dropped, and
-// post() and flush() rethrow that error from then on, so the owner fails as it would have
-// failed writing inline, one message later at most.
+// post() and flush() rethrow that error from then on. So the owner fails as it would have failed
+// writing inline, only later: when it next posts after the writer reached the bad write, or at
+// its flush().
 #include <condition_variable>
 #include <deque>
 #include <exception>
@@ -45,6 +46,7 @@ private:
   std::mutex mutex_;
   std::condition_variable work_; // the writer waits for a wake-up (or closing)
   bool woken_ = false;
+  std::size_t flushing_ = 0;     // threads in flush(): the writer then writes whatever is queued
   std::condition_variable idle_; // flush() waits for the writer to run dry
   std::deque<Write> queue_;
   bool writing_ = false; // the writer holds writes taken off queue_

@@ -37,15 +37,4 @@ Recorder::Recorder(RecorderConfig config) : config_(std::move(config)) {
   });
 }
 
-void Recorder::write(DbWriter::Write w, bool commits) {
-  if (!config_.db) {
-    return;
-  }
-  if (writer_) {
-    writer_->post(std::move(w), commits);
-  } else {
-    w(*config_.db);
-  }
-}
-
 } // namespace adea::actors

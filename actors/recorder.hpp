@@ -6,6 +6,7 @@
 // has finished, the recorder waits for them before it asks the run to stop.
 #include <functional>
 #include <memory>
+#include <utility>
 
 #include "actors/db_writer.hpp"
 #include "actors/results_db.hpp"
@@ -28,9 +29,18 @@ public:
   explicit Recorder(RecorderConfig config);
 
 private:
-  // To db, inline or through writer_; `commits`: the write ends a transaction (the writer is
-  // woken).
-  void write(DbWriter::Write w, bool commits = false);
+  // f(db), inline or through writer_ (no std::function, no copy, when inline); `commits`: the
+  // write ends a transaction (the writer is woken). Nothing without a database.
+  template <class F> void write(F&& f, bool commits = false) {
+    if (!config_.db) {
+      return;
+    }
+    if (writer_) {
+      writer_->post(std::forward<F>(f), commits);
+    } else {
+      f(*config_.db);
+    }
+  }
 
   RecorderConfig config_;
   std::unique_ptr<DbWriter> writer_;

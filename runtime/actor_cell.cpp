@@ -253,14 +253,26 @@ void ActorCell::stop(StopMode mode) {
 TimerId ActorCell::add_timer(Duration delay, Duration period, std::function<void(Context&)> fire) {
   const TimerId id = next_timer_++;
   const Time due = runtime_.now() + delay;
-  timers_.emplace(id, Timer{std::move(fire), period, due, arm(id, due)});
+  // Tracked before it is armed: a timer in the clock is always one clear_instance() cancels.
+  Timer& timer = timers_.emplace(id, Timer{std::move(fire), period, due, 0}).first->second;
+  timer.handle = arm(id, due);
   return id;
 }
 
 TimerHandle ActorCell::arm(TimerId id, Time due) {
-  // A plain pointer, not a weak_ptr: a cell lives until the runtime's shutdown, and every way an
-  // actor ends (stop, failure, restart, shutdown) cancels its timers in clear_instance(), so no
-  // timer fires for a cell that is gone. Two words also fit in std::function's own storage: no
+  if (runtime_.vclock_ == nullptr) {
+    // Real clock: cancel() only asks the timer thread, so a closure may still run after the
+    // actor ended; the weak_ptr sees whether the cell is still there.
+    return runtime_.clock_->schedule(due, [weak = weak_from_this(), id] {
+      if (auto cell = weak.lock()) {
+        cell->runtime_.post(cell.get(),
+                            Envelope{EnvelopeKind::timer, id, nullptr, nullptr, {}, {}});
+      }
+    });
+  }
+  // Virtual clock: a plain pointer. A cell lives until the runtime's shutdown, every way an actor
+  // ends (stop, failure, restart, shutdown) cancels its timers in clear_instance(), and a
+  // cancelled virtual timer never fires. Two words also fit in std::function's own storage: no
   // allocation per timer.
   return runtime_.clock_->schedule(due, [cell = this, id] {
     cell->runtime_.post(cell, Envelope{EnvelopeKind::timer, id, nullptr, nullptr, {}, {}});

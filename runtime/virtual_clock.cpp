@@ -7,6 +7,10 @@ namespace adea::runtime {
 std::uint32_t VirtualClock::take_slot(std::function<void()> fire, bool timer) {
   std::uint32_t slot;
   if (free_slots_.empty()) {
+    // Room for one event and one free entry per slot, taken before anything changes: then
+    // push_event() and pop_top() cannot throw (there is at most one event per slot).
+    events_.reserve(slots_.size() + 1);
+    free_slots_.reserve(slots_.size() + 1);
     slot = static_cast<std::uint32_t>(slots_.size());
     slots_.emplace_back();
   } else {
@@ -15,7 +19,9 @@ std::uint32_t VirtualClock::take_slot(std::function<void()> fire, bool timer) {
   }
   Slot& s = slots_[slot];
   s.fire = std::move(fire);
-  ++s.generation; // from 1: no handle is 0
+  if (++s.generation == 0) { // no handle is 0, even once a slot's generations wrap around
+    s.generation = 1;
+  }
   s.live = true;
   s.timer = timer;
   return slot;

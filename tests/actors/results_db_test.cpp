@@ -14,12 +14,14 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <chrono>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <random>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "sim/controller.hpp"
@@ -556,6 +558,24 @@ TEST_F(ResultsDbTest, BackgroundWriterStopsAtTheFirstFailureAndRethrowsIt) {
   EXPECT_EQ(rd.count("generations"), 1);
 }
 
+// A write posted with wake reaches the file without a flush: what a killed run keeps depends on
+// it. (Bounded wait: the writer thread needs a moment, but not ten seconds.)
+TEST_F(ResultsDbTest, BackgroundWriterWritesACommitPostedWithWakeWithoutAFlush) {
+  auto db = std::make_shared<ResultsDb>(ResultsDb::open(dir()));
+  DbWriter writer(db);
+  for (int k = 0; k < 10; ++k) {
+    writer.post([k](ResultsDb& d) { d.add_reception(0, reception(0.5 * k, 0, 1, 0, 0.5f)); });
+  }
+  writer.post([](ResultsDb& d) { d.commit(); }, /*wake=*/true);
+  Reader rd(file());
+  std::int64_t rows = 0;
+  for (int tries = 0; tries < 1000 && rows != 10; ++tries) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    rows = rd.count("receptions");
+  }
+  EXPECT_EQ(rows, 10);
+}
+
 // Closing the writer without a flush still writes everything queued, in order.
 TEST_F(ResultsDbTest, BackgroundWriterWritesWhatIsQueuedBeforeItCloses) {
   auto db = std::make_shared<ResultsDb>(ResultsDb::open(dir()));
@@ -579,8 +599,10 @@ TEST_F(ResultsDbTest, BackgroundWriterWritesWhatIsQueuedBeforeItCloses) {
 TEST_F(ResultsDbTest, ARecorderWritingInBackgroundFailsTheRunOnAFailedWrite) {
   auto db = std::make_shared<ResultsDb>(ResultsDb::open(dir()));
   runtime::Runtime rt({.clock = runtime::ClockKind::virtual_time, .threads = 2});
-  const auto recorder = rt.spawn("recorder", [db] {
-    return std::make_unique<Recorder>(RecorderConfig{db, 0, 1, {}, true});
+  int reported = 0; // writing inline, the duplicate's handler would fail before reporting it
+  const auto recorder = rt.spawn("recorder", [db, &reported] {
+    return std::make_unique<Recorder>(RecorderConfig{
+        db, 0, 1, [&reported](const proto::GenerationReport&) { ++reported; }, true});
   });
   rt.send(recorder, report(0, 0));
   rt.send(recorder, report(0, 0));
@@ -593,6 +615,7 @@ TEST_F(ResultsDbTest, ARecorderWritingInBackgroundFailsTheRunOnAFailedWrite) {
         << e.what();
   }
   rt.shutdown();
+  EXPECT_EQ(reported, 2) << "the writes were not in the background";
   db.reset();
   Reader rd(file());
   EXPECT_EQ(rd.count("generations"), 1);
