@@ -40,10 +40,29 @@ float gain(Rng& rng, float sd) {
 
 } // namespace
 
+namespace {
+
+void check_world(const char* name, double value, double lo, double hi, bool open_below) {
+  check_range(std::string("world.") + name, value, lo, hi, open_below);
+}
+
+} // namespace
+
+RobotTiming robot_timing(const proto::WorldConfig& c) {
+  check_world("tick_s", c.tick_s(), 0.0, 1.0, true);
+  check_world("max_wheel_speed_steps_s", c.max_wheel_speed_steps_s(), 0.0, 100000.0, true);
+  check_world("ir_message_air_time_s", c.ir_message_air_time_s(), 0.0, 1.0, true);
+  check_world("ir_messages_per_gene", c.ir_messages_per_gene(), 1.0, 64.0, false);
+  // A transceiver cannot start a gene before the previous one has left the air.
+  const double gene_air_time_s =
+      static_cast<double>(c.ir_message_air_time_s()) * c.ir_messages_per_gene();
+  check_world("ir_gene_period_s", c.ir_gene_period_s(), gene_air_time_s, 60.0, false);
+  return RobotTiming{c.tick_s(), c.ir_gene_period_s(),
+                     static_cast<int>(c.max_wheel_speed_steps_s())};
+}
+
 WorldParams make_world_params(const proto::WorldConfig& c, const SensorTable& table) {
-  const auto check = [](const char* name, double value, double lo, double hi, bool open_below) {
-    check_range(std::string("world.") + name, value, lo, hi, open_below);
-  };
+  const auto check = check_world;
   check("arena_diameter_mm", c.arena_diameter_mm(), 0.0, 100000.0, true);
   check("body_radius_mm", c.body_radius_mm(), 0.0, 1000.0, true);
   if (!(c.arena_diameter_mm() > 2.0f * c.body_radius_mm())) {
@@ -52,8 +71,7 @@ WorldParams make_world_params(const proto::WorldConfig& c, const SensorTable& ta
                           ", is " + format_number(c.arena_diameter_mm()));
   }
   check("axle_mm", c.axle_mm(), 0.0, 2.0 * c.body_radius_mm(), true);
-  check("tick_s", c.tick_s(), 0.0, 1.0, true);
-  check("max_wheel_speed_steps_s", c.max_wheel_speed_steps_s(), 0.0, 100000.0, true);
+  robot_timing(c); // tick, top speed, IR timing
   check("mm_per_wheel_step", c.mm_per_wheel_step(), 0.0, 10.0, true);
   check("sensor_noise_scale", c.sensor_noise_scale(), 0.0, 100.0, false);
   check("sensor_aperture_deg", c.sensor_aperture_deg(), 0.0, 179.0, true);
@@ -61,12 +79,8 @@ WorldParams make_world_params(const proto::WorldConfig& c, const SensorTable& ta
   check("motor_noise_sd", c.motor_noise_sd(), 0.0, 1.0, false);
   check("wheel_gain_sd", c.wheel_gain_sd(), 0.0, 1.0, false);
   check("ir_range_mm", c.ir_range_mm(), 0.0, 100000.0, true);
-  check("ir_message_air_time_s", c.ir_message_air_time_s(), 0.0, 1.0, true);
-  check("ir_messages_per_gene", c.ir_messages_per_gene(), 1.0, 64.0, false);
-  // A transceiver cannot start a gene before the previous one has left the air.
   const double gene_air_time_s =
       static_cast<double>(c.ir_message_air_time_s()) * c.ir_messages_per_gene();
-  check("ir_gene_period_s", c.ir_gene_period_s(), gene_air_time_s, 60.0, false);
   check("ir_loss_probability", c.ir_loss_probability(), 0.0, 1.0, false);
 
   WorldParams p;

@@ -46,6 +46,16 @@ struct WorldParams {
   float ir_loss_probability = 0.1f;
 };
 
+// A robot's own timing and top speed, from the WorldConfig that also describes the arena: what
+// a robot's actors need wherever the world is (adea swarm's world actor or an adea-robot's remote
+// world). Checked here for both, as make_world_params checks them: ConfigError naming the field.
+struct RobotTiming {
+  float tick_s = 0.0f;
+  float ir_gene_period_s = 0.0f;
+  int max_wheel_speed_steps_s = 0;
+};
+RobotTiming robot_timing(const proto::WorldConfig& config);
+
 // Throws ConfigError naming the field ("world.<name>") and the value for out-of-range values.
 WorldParams make_world_params(const proto::WorldConfig& config,
                               const SensorTable& table = SensorTable::epuck_default());

@@ -17,6 +17,7 @@
 #include "apps/robot/robot_hal.hpp"
 #include "sim/config_error.hpp"
 #include "sim/model.hpp"
+#include "sim/world_physics.hpp"
 
 namespace {
 
@@ -48,13 +49,6 @@ const cli::CommandSpec& spec() {
   return s;
 }
 
-float positive(float v, const char* field) {
-  if (!(v > 0.0f)) {
-    throw sim::ConfigError(field, "must be > 0, got " + std::to_string(v));
-  }
-  return v;
-}
-
 using cli::StopSignals;
 
 int run(const cli::ParsedOptions& options, StopSignals& signals) {
@@ -75,13 +69,12 @@ int run(const cli::ParsedOptions& options, StopSignals& signals) {
   }
   const auto model = std::make_shared<const sim::Model>(sim::make_model(config.sim()));
   const sim::GaParams ga = sim::make_ga_params(config.ga());
-  // The robot's hardware figures live in WorldConfig (tick, wheel speed, gene period); read
-  // them from the proto: the world's own validation (sim::make_world_params) is world code.
-  const auto& w = config.world();
-  const float tick_s = positive(w.tick_s(), "world.tick_s");
-  const float gene_period_s = positive(w.ir_gene_period_s(), "world.ir_gene_period_s");
-  const int max_speed = static_cast<int>(
-      positive(static_cast<float>(w.max_wheel_speed_steps_s()), "world.max_wheel_speed_steps_s"));
+  // The robot's hardware figures live in WorldConfig (tick, wheel speed, gene timing), checked
+  // as adea swarm checks them.
+  const sim::RobotTiming timing = sim::robot_timing(config.world());
+  const float tick_s = timing.tick_s;
+  const float gene_period_s = timing.ir_gene_period_s;
+  const int max_speed = timing.max_wheel_speed_steps_s;
 
   std::shared_ptr<actors::ResultsDb> db;
   if (const auto out = options.get("out")) {

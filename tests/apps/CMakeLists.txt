@@ -1,6 +1,6 @@
 # End-to-end: the adea binary as a user runs it.
 adea_add_test(test_cli LABEL apps LIBS adea_proto SOURCES cli_test.cpp)
-add_dependencies(test_cli adea)
+add_dependencies(test_cli adea adea-robot)
 # adea experiment / export: the plan library directly, the runner through the binary.
 adea_add_test(test_experiment LABEL apps LIBS adea_experiment SQLite::SQLite3
               SOURCES experiment_test.cpp)

@@ -80,6 +80,25 @@ TEST(Cli, BenchJsonHasTheContractFields) {
   EXPECT_NE(r.out.find("speed-up"), std::string::npos) << r.out; // the printed table's summary
 }
 
+// adea-robot checks the robot's timing in the WorldConfig as adea swarm does: the same values
+// refused, by the same message, before it reaches for its hardware (here a port nobody serves).
+TEST(Cli, RobotRefusesTheWorldTimingThatSwarmRefuses) {
+  for (const char* bad : {"world.tick_s=5", "world.ir_gene_period_s=0.01",
+                          "world.max_wheel_speed_steps_s=0", "world.ir_messages_per_gene=0"}) {
+    const std::string field = std::string(bad).substr(0, std::string(bad).find('='));
+    const auto robot = adea::test_support::run_program(
+        "adea-robot", std::string("--id 0 --hal tcp:127.0.0.1:1 --set ") + bad);
+    EXPECT_EQ(robot.status, 2) << bad << ": " << robot.out;
+    EXPECT_NE(robot.out.find("bad configuration: " + field), std::string::npos) << robot.out;
+    const auto swarm =
+        run(std::string("swarm --out ") + testing::TempDir() + "adea_unused --set " + bad);
+    EXPECT_EQ(swarm.status, 2) << bad << ": " << swarm.out;
+    // The same reason after the program's name.
+    EXPECT_EQ(robot.out.substr(robot.out.find("bad configuration")),
+              swarm.out.substr(swarm.out.find("bad configuration")));
+  }
+}
+
 TEST(Cli, BenchRejectsTooShortABudget) {
   const auto r = run("bench --seconds 1");
   EXPECT_EQ(r.status, 2) << r.out;

@@ -1,5 +1,5 @@
 #pragma once
-// Runs build/bin/adea as a user's script would, for the end-to-end tests.
+// Runs build/bin/adea (or adea-robot) as a user's script would, for the end-to-end tests.
 #include <sys/wait.h>
 
 #include <array>
@@ -13,8 +13,9 @@ struct Outcome {
   std::string out; // stdout and stderr together
 };
 
-inline Outcome run_adea(const std::string& args) {
-  const std::string cmd = std::string(ADEA_BIN_DIR) + "/adea " + args + " 2>&1";
+// Any of build/bin's programs ("adea", "adea-robot").
+inline Outcome run_program(const std::string& program, const std::string& args) {
+  const std::string cmd = std::string(ADEA_BIN_DIR) + "/" + program + " " + args + " 2>&1";
   FILE* pipe = popen(cmd.c_str(), "r");
   std::string out;
   std::array<char, 4096> buf{};
@@ -23,6 +24,10 @@ inline Outcome run_adea(const std::string& args) {
   }
   const int status = pipe != nullptr ? pclose(pipe) : -1;
   return {status != -1 && WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
+}
+
+inline Outcome run_adea(const std::string& args) {
+  return run_program("adea", args);
 }
 
 } // namespace adea::test_support
