@@ -58,7 +58,7 @@ RobotTiming robot_timing(const proto::WorldConfig& c) {
       static_cast<double>(c.ir_message_air_time_s()) * c.ir_messages_per_gene();
   check_world("ir_gene_period_s", c.ir_gene_period_s(), gene_air_time_s, 60.0, false);
   return RobotTiming{c.tick_s(), c.ir_gene_period_s(),
-                     static_cast<int>(c.max_wheel_speed_steps_s())};
+                     static_cast<int>(c.max_wheel_speed_steps_s()), gene_air_time_s};
 }
 
 WorldParams make_world_params(const proto::WorldConfig& c, const SensorTable& table) {
@@ -71,7 +71,7 @@ WorldParams make_world_params(const proto::WorldConfig& c, const SensorTable& ta
                           ", is " + format_number(c.arena_diameter_mm()));
   }
   check("axle_mm", c.axle_mm(), 0.0, 2.0 * c.body_radius_mm(), true);
-  robot_timing(c); // tick, top speed, IR timing
+  const RobotTiming timing = robot_timing(c); // tick, top speed, IR timing
   check("mm_per_wheel_step", c.mm_per_wheel_step(), 0.0, 10.0, true);
   check("sensor_noise_scale", c.sensor_noise_scale(), 0.0, 100.0, false);
   check("sensor_aperture_deg", c.sensor_aperture_deg(), 0.0, 179.0, true);
@@ -79,8 +79,6 @@ WorldParams make_world_params(const proto::WorldConfig& c, const SensorTable& ta
   check("motor_noise_sd", c.motor_noise_sd(), 0.0, 1.0, false);
   check("wheel_gain_sd", c.wheel_gain_sd(), 0.0, 1.0, false);
   check("ir_range_mm", c.ir_range_mm(), 0.0, 100000.0, true);
-  const double gene_air_time_s =
-      static_cast<double>(c.ir_message_air_time_s()) * c.ir_messages_per_gene();
   check("ir_loss_probability", c.ir_loss_probability(), 0.0, 1.0, false);
 
   WorldParams p;
@@ -98,7 +96,7 @@ WorldParams make_world_params(const proto::WorldConfig& c, const SensorTable& ta
   p.ir_range_mm = c.ir_range_mm();
   p.ir_message_air_time_s = c.ir_message_air_time_s();
   p.ir_messages_per_gene = c.ir_messages_per_gene();
-  p.ir_gene_air_time_s = static_cast<float>(gene_air_time_s);
+  p.ir_gene_air_time_s = static_cast<float>(timing.ir_gene_air_time_s);
   p.ir_gene_period_s = c.ir_gene_period_s();
   p.ir_loss_probability = c.ir_loss_probability();
 

@@ -53,6 +53,7 @@ struct RobotTiming {
   float tick_s = 0.0f;
   float ir_gene_period_s = 0.0f;
   int max_wheel_speed_steps_s = 0;
+  double ir_gene_air_time_s = 0.0; // ir_message_air_time_s * ir_messages_per_gene
 };
 RobotTiming robot_timing(const proto::WorldConfig& config);
 
