@@ -265,8 +265,7 @@ TimerHandle ActorCell::arm(TimerId id, Time due) {
     // actor ended; the weak_ptr sees whether the cell is still there.
     return runtime_.clock_->schedule(due, [weak = weak_from_this(), id] {
       if (auto cell = weak.lock()) {
-        cell->runtime_.post(cell.get(),
-                            Envelope{EnvelopeKind::timer, id, nullptr, nullptr, {}, {}});
+        cell->post_timer(id);
       }
     });
   }
@@ -274,9 +273,11 @@ TimerHandle ActorCell::arm(TimerId id, Time due) {
   // ends (stop, failure, restart, shutdown) cancels its timers in clear_instance(), and a
   // cancelled virtual timer never fires. Two words also fit in std::function's own storage: no
   // allocation per timer.
-  return runtime_.clock_->schedule(due, [cell = this, id] {
-    cell->runtime_.post(cell, Envelope{EnvelopeKind::timer, id, nullptr, nullptr, {}, {}});
-  });
+  return runtime_.clock_->schedule(due, [cell = this, id] { cell->post_timer(id); });
+}
+
+void ActorCell::post_timer(TimerId id) {
+  runtime_.post(this, Envelope{EnvelopeKind::timer, id, nullptr, nullptr, {}, {}});
 }
 
 void ActorCell::cancel_timer(TimerId id) {

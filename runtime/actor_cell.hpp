@@ -91,6 +91,7 @@ private:
 
   TimerId add_timer(Duration delay, Duration period, std::function<void(Context&)> fire);
   TimerHandle arm(TimerId id, Time due);
+  void post_timer(TimerId id); // a timer fired: its envelope into the mailbox
   void cancel_timer(TimerId id);
 
   Runtime& runtime_;

@@ -38,10 +38,6 @@ float gain(Rng& rng, float sd) {
   return std::max(0.0f, 1.0f + sd * rng.normal());
 }
 
-} // namespace
-
-namespace {
-
 void check_world(const char* name, double value, double lo, double hi, bool open_below) {
   check_range(std::string("world.") + name, value, lo, hi, open_below);
 }
@@ -62,24 +58,23 @@ RobotTiming robot_timing(const proto::WorldConfig& c) {
 }
 
 WorldParams make_world_params(const proto::WorldConfig& c, const SensorTable& table) {
-  const auto check = check_world;
-  check("arena_diameter_mm", c.arena_diameter_mm(), 0.0, 100000.0, true);
-  check("body_radius_mm", c.body_radius_mm(), 0.0, 1000.0, true);
+  check_world("arena_diameter_mm", c.arena_diameter_mm(), 0.0, 100000.0, true);
+  check_world("body_radius_mm", c.body_radius_mm(), 0.0, 1000.0, true);
   if (!(c.arena_diameter_mm() > 2.0f * c.body_radius_mm())) {
     throw ConfigError("world.arena_diameter_mm",
                       "must exceed the body diameter " + format_number(2.0 * c.body_radius_mm()) +
                           ", is " + format_number(c.arena_diameter_mm()));
   }
-  check("axle_mm", c.axle_mm(), 0.0, 2.0 * c.body_radius_mm(), true);
+  check_world("axle_mm", c.axle_mm(), 0.0, 2.0 * c.body_radius_mm(), true);
   const RobotTiming timing = robot_timing(c); // tick, top speed, IR timing
-  check("mm_per_wheel_step", c.mm_per_wheel_step(), 0.0, 10.0, true);
-  check("sensor_noise_scale", c.sensor_noise_scale(), 0.0, 100.0, false);
-  check("sensor_aperture_deg", c.sensor_aperture_deg(), 0.0, 179.0, true);
-  check("sensor_gain_sd", c.sensor_gain_sd(), 0.0, 1.0, false);
-  check("motor_noise_sd", c.motor_noise_sd(), 0.0, 1.0, false);
-  check("wheel_gain_sd", c.wheel_gain_sd(), 0.0, 1.0, false);
-  check("ir_range_mm", c.ir_range_mm(), 0.0, 100000.0, true);
-  check("ir_loss_probability", c.ir_loss_probability(), 0.0, 1.0, false);
+  check_world("mm_per_wheel_step", c.mm_per_wheel_step(), 0.0, 10.0, true);
+  check_world("sensor_noise_scale", c.sensor_noise_scale(), 0.0, 100.0, false);
+  check_world("sensor_aperture_deg", c.sensor_aperture_deg(), 0.0, 179.0, true);
+  check_world("sensor_gain_sd", c.sensor_gain_sd(), 0.0, 1.0, false);
+  check_world("motor_noise_sd", c.motor_noise_sd(), 0.0, 1.0, false);
+  check_world("wheel_gain_sd", c.wheel_gain_sd(), 0.0, 1.0, false);
+  check_world("ir_range_mm", c.ir_range_mm(), 0.0, 100000.0, true);
+  check_world("ir_loss_probability", c.ir_loss_probability(), 0.0, 1.0, false);
 
   WorldParams p;
   p.arena_radius_mm = 0.5f * c.arena_diameter_mm();

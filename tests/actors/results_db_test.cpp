@@ -8,6 +8,7 @@
 #include "actors/recorder.hpp"
 #include "runtime/runtime.hpp"
 
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include <sqlite3.h>
@@ -505,6 +506,10 @@ TEST_F(ResultsDbTest, HundredThousandReceptionsInOneCommitAllLand) {
   EXPECT_EQ(rd.count("receptions WHERE receiver = 0 AND sender = 7"), kRows / 8);
 }
 
+// What a generation recorded twice throws, wherever SQLite's error surfaces.
+const auto kFailedUniqueWrite =
+    ::testing::ThrowsMessage<std::runtime_error>(::testing::HasSubstr("UNIQUE constraint failed"));
+
 // Receptions posted with increasing times come back in that order, all of them, once flushed.
 TEST_F(ResultsDbTest, BackgroundWriterAppliesWritesInTheOrderPosted) {
   auto db = std::make_shared<ResultsDb>(ResultsDb::open(dir()));
@@ -543,13 +548,7 @@ TEST_F(ResultsDbTest, BackgroundWriterStopsAtTheFirstFailureAndRethrowsIt) {
       d.add_generation(0, report(0, 1));
       d.commit();
     });
-    try {
-      writer.flush();
-      FAIL() << "flush() returned after a failed write";
-    } catch (const std::runtime_error& e) {
-      EXPECT_NE(std::string(e.what()).find("UNIQUE constraint failed"), std::string::npos)
-          << e.what();
-    }
+    EXPECT_THAT([&] { writer.flush(); }, kFailedUniqueWrite);
     EXPECT_THROW(writer.post([](ResultsDb& d) { d.commit(); }), std::runtime_error);
     EXPECT_THROW(writer.flush(), std::runtime_error);
   }
@@ -607,13 +606,7 @@ TEST_F(ResultsDbTest, ARecorderWritingInBackgroundFailsTheRunOnAFailedWrite) {
   rt.send(recorder, report(0, 0));
   rt.send(recorder, report(0, 0));
   rt.send(recorder, proto::EvolutionFinished{});
-  try {
-    rt.run_until_quiescent();
-    FAIL() << "the run ended normally after a failed write";
-  } catch (const std::runtime_error& e) {
-    EXPECT_NE(std::string(e.what()).find("UNIQUE constraint failed"), std::string::npos)
-        << e.what();
-  }
+  EXPECT_THAT([&] { rt.run_until_quiescent(); }, kFailedUniqueWrite);
   rt.shutdown();
   EXPECT_EQ(reported, 2) << "the writes were not in the background";
   db.reset();
