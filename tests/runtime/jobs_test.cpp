@@ -113,13 +113,18 @@ private:
   Foresight how_;
 };
 
-TEST(Jobs, MinCostLetsTheClockAdvanceWhileAJobRuns) {
-  Runtime rt({.threads = 2}); // the event loop's thread and one worker
+// A Lookahead actor's log, run on the event loop's thread and one worker.
+std::vector<std::int64_t> lookahead_log(Foresight how) {
+  Runtime rt({.threads = 2});
   std::atomic<bool> fired{false};
   std::vector<std::int64_t> log;
-  rt.spawn<Lookahead>("lookahead", {}, &fired, &log, Foresight::min_cost);
+  rt.spawn<Lookahead>("lookahead", {}, &fired, &log, how);
   rt.run_until_quiescent();
-  EXPECT_EQ(log, (std::vector<std::int64_t>{1000, 1, 6000}));
+  return log;
+}
+
+TEST(Jobs, MinCostLetsTheClockAdvanceWhileAJobRuns) {
+  EXPECT_EQ(lookahead_log(Foresight::min_cost), (std::vector<std::int64_t>{1000, 1, 6000}));
 }
 
 // Without lookahead the clock must wait: a timer at 1 s cannot fire before a job that might
@@ -159,12 +164,7 @@ TEST(Jobs, ClockDoesNotPassAnInstantARunningJobCouldStillReach) {
 }
 
 TEST(Jobs, APromiseMadeWhileRunningLetsTheClockAdvance) {
-  Runtime rt({.threads = 2});
-  std::atomic<bool> fired{false};
-  std::vector<std::int64_t> log;
-  rt.spawn<Lookahead>("promising", {}, &fired, &log, Foresight::promise);
-  rt.run_until_quiescent();
-  EXPECT_EQ(log, (std::vector<std::int64_t>{1000, 1, 6000}));
+  EXPECT_EQ(lookahead_log(Foresight::promise), (std::vector<std::int64_t>{1000, 1, 6000}));
 }
 
 class BreaksItsPromise : public Actor {
