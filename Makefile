@@ -41,7 +41,7 @@ bench: build
 	./build/bin/bench_runtime
 
 format:
-	find apps actors bench hal runtime sim tests -name '*.cpp' -o -name '*.hpp' | xargs clang-format -i
+	find apps bench hal results robot runtime sim tests world -name '*.cpp' -o -name '*.hpp' | xargs clang-format -i
 
 clean:
 	rm -rf build build-asan build-tsan

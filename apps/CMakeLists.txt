@@ -7,13 +7,13 @@ adea_add_library(adea_cli
   cli/options.cpp)
 target_link_libraries(adea_cli PUBLIC adea_proto adea_sim)
 
-# adea experiment / export: the experiment file, its parallel resumable runner, CSV export.
+# adea experiment: the experiment file and its parallel resumable runner.
 adea_add_library(adea_experiment
-  experiment/csv_export.cpp
   experiment/experiment_plan.cpp
   experiment/experiment_runner.cpp
   experiment/progress_bar.cpp)
-target_link_libraries(adea_experiment PUBLIC adea_cli adea_actors adea_proto SQLite::SQLite3)
+target_link_libraries(adea_experiment PUBLIC adea_cli adea_world adea_results adea_proto
+                                              SQLite::SQLite3)
 
 adea_add_executable(adea
   adea/main.cpp
@@ -25,13 +25,13 @@ adea_add_executable(adea
   adea/cmd_export.cpp
   adea/cmd_plot.cpp
   adea/cmd_world.cpp)
-target_link_libraries(adea PRIVATE adea_cli adea_actors adea_sim adea_experiment)
+target_link_libraries(adea PRIVATE adea_cli adea_world adea_throughput adea_sim adea_experiment)
 # adea plot finds scripts/plot_results.py in the source tree it was built from.
 target_compile_definitions(adea PRIVATE ADEA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 # adea-robot: one robot per process (a real e-puck's Linux board, or against `adea world`).
-# It links the robot's side only: no world code (adea_robot_actors, not adea_actors).
+# It links the robot's side only: no world code (adea_robot, not adea_world).
 adea_add_executable(adea-robot
   robot/main.cpp
   robot/robot_hal.cpp)
-target_link_libraries(adea-robot PRIVATE adea_cli adea_robot_actors adea_hal)
+target_link_libraries(adea-robot PRIVATE adea_cli adea_robot adea_hal)

@@ -5,7 +5,7 @@ function(adea_add_bench name)
   target_link_libraries(${name} PRIVATE ${B_LIBS} benchmark::benchmark benchmark::benchmark_main)
 endfunction()
 
-foreach(dir sim runtime actors)
+foreach(dir throughput sim runtime robot results)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
     add_subdirectory(${dir})
   endif()

@@ -7,6 +7,7 @@ adea_add_library(adea_sim
   model.cpp
   sensor_geometry.cpp
   genetic_algorithm.cpp
+  ir_medium.cpp
   sensor_table.cpp
   workloads.cpp
   world_physics.cpp)

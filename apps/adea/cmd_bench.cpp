@@ -16,15 +16,15 @@
 #include <functional>
 #include <thread>
 
-#include "actors/evolution.hpp"
-#include "actors/swarm.hpp"
-#include "actors/workloads.hpp"
 #include "adea/reports.pb.h"
 #include "apps/adea/commands.hpp"
 #include "apps/cli/config_loader.hpp"
 #include "apps/cli/json.hpp"
+#include "bench/throughput/workloads.hpp"
+#include "robot/evolution.hpp"
 #include "sim/batch_evaluation.hpp"
 #include "sim/evaluation.hpp"
+#include "world/swarm.hpp"
 
 namespace adea::app {
 
@@ -55,7 +55,7 @@ std::uint64_t steps_of(const std::vector<sim::EvaluationResult>& results) {
 
 // `tasks[first, first + count)` through the batched evaluator.
 std::uint64_t evaluate_chunk(const sim::Model& model,
-                             const std::vector<actors::EvaluationTask>& tasks, std::size_t first,
+                             const std::vector<bench::EvaluationTask>& tasks, std::size_t first,
                              std::size_t count) {
   return steps_of(sim::evaluate_tasks(model, std::span(tasks).subspan(first, count)));
 }
@@ -77,7 +77,7 @@ void on_threads(unsigned threads, const std::function<void(unsigned)>& body) {
 
 // The bare embedded loop at its fastest, no actors: `threads` plain threads taking chunks of
 // kStreamChunk tasks from a shared counter, each chunk streamed through the batch's lanes.
-Work bare_stream(const sim::Model& model, const std::vector<actors::EvaluationTask>& tasks,
+Work bare_stream(const sim::Model& model, const std::vector<bench::EvaluationTask>& tasks,
                  unsigned threads) {
   std::atomic<std::size_t> next{0};
   std::atomic<std::uint64_t> steps{0};
@@ -95,7 +95,7 @@ Work bare_stream(const sim::Model& model, const std::vector<actors::EvaluationTa
 // generations one after another, each cut into one equal chunk per thread (SimPool's
 // jobs_per_generation), the threads meeting at a barrier after every generation.
 Work bare_generations(const sim::Model& model,
-                      const std::vector<std::vector<actors::EvaluationTask>>& generations,
+                      const std::vector<std::vector<bench::EvaluationTask>>& generations,
                       unsigned threads) {
   std::atomic<std::uint64_t> steps{0};
   std::uint64_t evaluations = 0;
@@ -123,14 +123,14 @@ Work bare_generations(const sim::Model& model,
 // out_dir's results database, as adea swarm --out does).
 Work swarm8(const proto::Config& config, std::uint64_t seed, unsigned threads,
             const std::string& out_dir = {}) {
-  actors::SwarmOptions o;
+  world::SwarmOptions o;
   o.config = config;
   o.robots = 8;
   o.generations = kGenerations;
   o.seed = seed;
   o.threads = threads;
   o.out_dir = out_dir;
-  const auto s = actors::run_swarm(o);
+  const auto s = world::run_swarm(o);
   return Work{s.evaluations, s.simulated_steps, s.virtual_time_s};
 }
 
@@ -168,13 +168,13 @@ int run(const cli::ParsedOptions& options) {
   // 256 distinct full-length evaluations (4 chunks), run 4 times over: long enough that
   // starting the threads is lost in it.
   const auto distinct = sim::full_length_workload(model, 4 * kStreamChunk);
-  std::vector<actors::EvaluationTask> full;
+  std::vector<bench::EvaluationTask> full;
   for (int copy = 0; copy < 4; ++copy) {
     full.insert(full.end(), distinct.begin(), distinct.end());
   }
   constexpr std::uint32_t kEvolveRuns = 4;
-  const auto generations = actors::ga_mix_generations(config, kEvolveRuns, kGenerations);
-  std::vector<actors::EvaluationTask> mix;
+  const auto generations = bench::ga_mix_generations(config, kEvolveRuns, kGenerations);
+  std::vector<bench::EvaluationTask> mix;
   for (const auto& g : generations) {
     mix.insert(mix.end(), g.begin(), g.end());
   }
@@ -191,12 +191,12 @@ int run(const cli::ParsedOptions& options) {
        [&](unsigned t) {
          Work w;
          for (std::uint32_t run = 1; run <= kEvolveRuns; ++run) {
-           actors::EvolutionOptions o;
+           robot::EvolutionOptions o;
            o.config = config;
            o.seed = run;
            o.generations = kGenerations;
            o.threads = t;
-           for (const auto& g : actors::run_evolution(o).generations) {
+           for (const auto& g : robot::run_evolution(o).generations) {
              w.evaluations += static_cast<std::uint64_t>(g.outcomes_size());
              w.simulated_steps += g.simulated_steps();
            }

@@ -2,12 +2,12 @@
 #include <cstdio>
 #include <iostream>
 
-#include "actors/evolution.hpp"
-#include "actors/genome_codec.hpp"
 #include "adea/reports.pb.h"
 #include "apps/adea/commands.hpp"
 #include "apps/cli/config_loader.hpp"
 #include "apps/cli/json.hpp"
+#include "robot/evolution.hpp"
+#include "robot/genome_codec.hpp"
 
 namespace adea::app {
 
@@ -29,7 +29,7 @@ proto::GenerationSummary summarise(const proto::GenerationReport& r) {
 }
 
 int run(const cli::ParsedOptions& options) {
-  actors::EvolutionOptions evo;
+  robot::EvolutionOptions evo;
   evo.config = cli::load_config(options.get("config"), options.all("set"));
   evo.seed = *options.get_u64("seed");
   evo.generations = static_cast<std::uint32_t>(*options.get_int("generations", 1, 1000000));
@@ -39,7 +39,7 @@ int run(const cli::ParsedOptions& options) {
   if (!json) {
     std::printf("%5s %9s %9s %12s %8s\n", "gen", "best", "mean", "virtual_s", "aborted");
   }
-  const auto result = actors::run_evolution(evo, [&](const proto::GenerationReport& r) {
+  const auto result = robot::run_evolution(evo, [&](const proto::GenerationReport& r) {
     if (!json) {
       const auto s = summarise(r);
       std::printf("%5u %9.5f %9.5f %12.1f %5u/%u\n", s.generation(), static_cast<double>(s.best()),
@@ -67,7 +67,7 @@ int run(const cli::ParsedOptions& options) {
   } else {
     std::printf("\nbest of the last generation: %.5f\n--genome %s\n",
                 static_cast<double>(last.best_utility()),
-                sim::format_genome(actors::from_msg(last.best_genome())).c_str());
+                sim::format_genome(robot::from_msg(last.best_genome())).c_str());
   }
   return 0;
 }

@@ -2,9 +2,9 @@
 #include <cstdio>
 #include <filesystem>
 
-#include "actors/results_db.hpp"
 #include "apps/adea/commands.hpp"
-#include "apps/experiment/csv_export.hpp"
+#include "results/csv_export.hpp"
+#include "results/results_db.hpp"
 
 namespace adea::app {
 
@@ -14,8 +14,8 @@ int run(const cli::ParsedOptions& options) {
   const std::string dir = options.positional(0);
   const std::string to = options.get("to").value_or("");
   const std::string out = to.empty() ? (std::filesystem::path(dir) / "csv").string() : to;
-  const auto tables = experiment::export_csv(
-      (std::filesystem::path(dir) / actors::ResultsDb::kFileName).string(), out);
+  const auto tables = results::export_csv(
+      (std::filesystem::path(dir) / results::ResultsDb::kFileName).string(), out);
   for (const auto& t : tables) {
     std::printf("%-12s %10llu rows  %s\n", t.table.c_str(), static_cast<unsigned long long>(t.rows),
                 t.file.c_str());

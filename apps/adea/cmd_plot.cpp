@@ -11,8 +11,8 @@
 #include <stdexcept>
 #include <vector>
 
-#include "actors/results_db.hpp"
 #include "apps/adea/commands.hpp"
+#include "results/results_db.hpp"
 
 namespace adea::app {
 
@@ -87,7 +87,7 @@ int run(const cli::ParsedOptions& options) {
   const std::string dir = options.positional(0);
   const std::string to = options.get("to").value_or("");
   const std::string out = to.empty() ? (fs::path(dir) / "figures").string() : to;
-  const fs::path db = fs::path(dir) / actors::ResultsDb::kFileName;
+  const fs::path db = fs::path(dir) / results::ResultsDb::kFileName;
   if (!fs::is_regular_file(db)) {
     throw cli::UsageError(db.string() + ": no such file (run `adea experiment FILE --out " + dir +
                           "` first)");

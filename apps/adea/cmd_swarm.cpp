@@ -4,9 +4,9 @@
 #include <chrono>
 #include <cstdio>
 
-#include "actors/swarm.hpp"
 #include "apps/adea/commands.hpp"
 #include "apps/cli/config_loader.hpp"
+#include "world/swarm.hpp"
 
 namespace adea::app {
 
@@ -23,7 +23,7 @@ runtime::ClockKind parse_clock(const std::string& s) {
 }
 
 int run(const cli::ParsedOptions& options) {
-  actors::SwarmOptions o;
+  world::SwarmOptions o;
   o.config = cli::load_config(options.get("config"), options.all("set"));
   o.robots = static_cast<std::uint32_t>(*options.get_int("robots", 1, 100000));
   o.generations = static_cast<std::uint32_t>(*options.get_int("generations", 1, 1000000));
@@ -51,7 +51,7 @@ int run(const cli::ParsedOptions& options) {
                    static_cast<unsigned long long>(total), r.t_end_s(), wall);
     }
   };
-  const auto summary = actors::run_swarm(o);
+  const auto summary = world::run_swarm(o);
   const double wall =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
   if (progress) {

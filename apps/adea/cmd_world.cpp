@@ -2,12 +2,12 @@
 #include <cstdio>
 #include <cstdlib>
 
-#include "actors/world_server.hpp"
 #include "apps/adea/commands.hpp"
 #include "apps/cli/config_loader.hpp"
 #include "apps/cli/stop_signals.hpp"
 #include "hal/tcp_backend.hpp"
 #include "sim/model.hpp"
+#include "world/world_server.hpp"
 
 namespace adea::app {
 
@@ -26,7 +26,7 @@ int run(const cli::ParsedOptions& options) {
   cli::StopSignals signals; // before the server's threads
 
   const auto config = cli::load_config(options.get("config"), options.all("set"));
-  actors::WorldServerConfig w;
+  world::WorldServerConfig w;
   const auto model = sim::make_model(config.sim());
   w.params = sim::make_world_params(config.world(), model.sensor_table);
   w.robots = static_cast<std::uint32_t>(*options.get_int("robots", 1, 100000));
@@ -43,7 +43,7 @@ int run(const cli::ParsedOptions& options) {
   } catch (const std::invalid_argument& e) {
     throw cli::UsageError(std::string("--listen: ") + e.what());
   }
-  actors::WorldServer server(w);
+  world::WorldServer server(w);
   // The first stdout line is the contract with scripts that asked for port 0.
   std::printf("listening %s:%u robots %u speed %g\n", w.host.c_str(), server.port(), w.robots,
               w.speed);

@@ -10,8 +10,8 @@
 #include <thread>
 #include <vector>
 
-#include "actors/results_db.hpp"
-#include "actors/swarm.hpp"
+#include "results/results_db.hpp"
+#include "world/swarm.hpp"
 #include "apps/cli/options.hpp"
 
 namespace adea::experiment {
@@ -21,7 +21,7 @@ namespace {
 namespace fs = std::filesystem;
 
 // Records the plan, or checks that DIR already holds this very plan; returns the runs to do.
-std::deque<PlannedRun> prepare(actors::ResultsDb& db, const Plan& plan,
+std::deque<PlannedRun> prepare(results::ResultsDb& db, const Plan& plan,
                                const RunnerOptions& options) {
   const auto recorded = db.meta("experiment");
   if (recorded && *recorded != plan.canonical_text) {
@@ -66,7 +66,7 @@ std::deque<PlannedRun> prepare(actors::ResultsDb& db, const Plan& plan,
 
 Progress run_experiment(const Plan& plan, const RunnerOptions& options) {
   const auto wall_start = std::chrono::steady_clock::now();
-  auto db = actors::ResultsDb::open(options.out_dir);
+  auto db = results::ResultsDb::open(options.out_dir);
   std::deque<PlannedRun> todo = prepare(db, plan, options);
 
   const fs::path partial_root = fs::path(options.out_dir) / "partial";
@@ -114,7 +114,7 @@ Progress run_experiment(const Plan& plan, const RunnerOptions& options) {
           db.set_run_status(r.run, "running");
           db.commit();
         }
-        actors::SwarmOptions o;
+        world::SwarmOptions o;
         o.config = p.config;
         o.robots = p.group_size;
         o.generations = plan.experiment.generations();
@@ -130,10 +130,10 @@ Progress run_experiment(const Plan& plan, const RunnerOptions& options) {
             options.on_progress(progress);
           }
         };
-        actors::run_swarm(o);
+        world::run_swarm(o);
         {
           std::lock_guard lock(mutex);
-          db.import_run((dir / actors::ResultsDb::kFileName).string(), r.run);
+          db.import_run((dir / results::ResultsDb::kFileName).string(), r.run);
           ++progress.runs_done;
           progress.wall_s = elapsed();
           if (options.on_run_done) {

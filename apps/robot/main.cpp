@@ -8,9 +8,9 @@
 #include <string>
 #include <vector>
 
-#include "actors/recorder.hpp"
-#include "actors/results_db.hpp"
-#include "actors/robot_group.hpp"
+#include "results/recorder.hpp"
+#include "results/results_db.hpp"
+#include "robot/robot_group.hpp"
 #include "apps/cli/config_loader.hpp"
 #include "apps/cli/options.hpp"
 #include "apps/cli/stop_signals.hpp"
@@ -76,9 +76,9 @@ int run(const cli::ParsedOptions& options, StopSignals& signals) {
   const float gene_period_s = timing.ir_gene_period_s;
   const int max_speed = timing.max_wheel_speed_steps_s;
 
-  std::shared_ptr<actors::ResultsDb> db;
+  std::shared_ptr<results::ResultsDb> db;
   if (const auto out = options.get("out")) {
-    db = std::make_shared<actors::ResultsDb>(actors::ResultsDb::open(*out));
+    db = std::make_shared<results::ResultsDb>(results::ResultsDb::open(*out));
     std::string config_text;
     google::protobuf::TextFormat::PrintToString(config, &config_text);
     db->set_meta("config", config_text);
@@ -97,7 +97,7 @@ int run(const cli::ParsedOptions& options, StopSignals& signals) {
   runtime::Runtime rt(ro);
   const bool quiet = options.has("quiet");
   const auto recorder = rt.spawn("recorder", [&] {
-    return std::make_unique<actors::Recorder>(actors::RecorderConfig{
+    return std::make_unique<results::Recorder>(results::RecorderConfig{
         db, 0, 1, [quiet](const proto::GenerationReport& r) {
           if (!quiet) {
             std::printf("generation %u best %.4f mean %.4f t %.2f s\n", r.generation(),
@@ -106,7 +106,7 @@ int run(const cli::ParsedOptions& options, StopSignals& signals) {
           }
         }});
   });
-  actors::RobotGroupConfig rc;
+  robot::RobotGroupConfig rc;
   rc.robot = id;
   rc.seed = seed;
   rc.model = model;
@@ -120,7 +120,7 @@ int run(const cli::ParsedOptions& options, StopSignals& signals) {
   rc.tick = runtime::from_seconds(tick_s);
   rc.gene_period = runtime::from_seconds(gene_period_s);
   rc.recorder = recorder;
-  const auto group = actors::spawn_robot_group(rt, rc);
+  const auto group = robot::spawn_robot_group(rt, rc);
   rt.send(group.ga, proto::StartEvolution{});
 
   signals.watch([&rt] { rt.request_stop(); });

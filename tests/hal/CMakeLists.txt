@@ -1,3 +1,3 @@
 # hal/: the SPI frame codec, the spidev backend against a fake e-puck, the TCP wire framing.
-adea_add_test(test_hal LABEL hal LIBS adea_hal
+adea_add_test(test_hal LABELS hal unit LIBS adea_hal
   SOURCES spi_frame_test.cpp spidev_backend_test.cpp wire_codec_test.cpp)

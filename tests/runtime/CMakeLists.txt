@@ -1,6 +1,6 @@
 # Runtime tests: label "runtime", the set the TSan preset runs.
 adea_add_test(test_runtime
-  LABEL runtime
+  LABELS runtime unit
   LIBS adea_runtime
   SOURCES
     determinism_test.cpp

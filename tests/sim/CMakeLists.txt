@@ -1,9 +1,10 @@
-adea_add_test(test_sim LABEL sim LIBS adea_sim SOURCES
+adea_add_test(test_sim LABELS sim unit LIBS adea_sim SOURCES
   batch_evaluation_test.cpp
   controller_test.cpp
   evaluation_test.cpp
   fitness_test.cpp
   genetic_algorithm_test.cpp
+  ir_medium_test.cpp
   kinematics_test.cpp
   model_test.cpp
   rng_test.cpp
@@ -17,4 +18,4 @@ adea_add_test(test_sim LABEL sim LIBS adea_sim SOURCES
 add_test(NAME sim.NoFusedMultiplyAdd
          COMMAND sh -c "! objdump -d \"$1\" | grep -E '[[:space:]]vfn?m(add|sub)'" sh
                  $<TARGET_FILE:adea_sim>)
-set_tests_properties(sim.NoFusedMultiplyAdd PROPERTIES LABELS sim)
+set_tests_properties(sim.NoFusedMultiplyAdd PROPERTIES LABELS "sim;unit")

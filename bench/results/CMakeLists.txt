@@ -1,0 +1,1 @@
+adea_add_bench(bench_results_db LIBS adea_results SOURCES bench_results_db.cpp)

@@ -1,0 +1,81 @@
+// Rows per second into the results database: receptions (a swarm's busiest table) in
+// transactions of 1000 rows and of 100000, and whole generation reports, one commit each, as the
+// recorder writes them. (Was a timed unit test; timing belongs here.)
+#include <benchmark/benchmark.h>
+
+#include <unistd.h>
+
+#include <filesystem>
+#include <optional>
+#include <string>
+
+#include "results/results_db.hpp"
+
+namespace {
+
+namespace fs = std::filesystem;
+using adea::results::ResultsDb;
+
+// A fresh database in a directory of its own, removed with it.
+struct TempDb {
+  explicit TempDb(const std::string& name)
+      : dir(fs::temp_directory_path() /
+            ("adea_bench_db_" + std::to_string(::getpid()) + "_" + name)) {
+    fs::remove_all(dir);
+    db.emplace(ResultsDb::open(dir.string()));
+  }
+  ~TempDb() {
+    db.reset();
+    std::error_code ignored;
+    fs::remove_all(dir, ignored);
+  }
+  fs::path dir;
+  std::optional<ResultsDb> db;
+};
+
+void BM_Receptions(benchmark::State& state) {
+  TempDb t("receptions" + std::to_string(state.range(0)));
+  const std::int64_t per_commit = state.range(0);
+  std::int64_t rows = 0;
+  adea::proto::Reception r;
+  r.set_sender(1);
+  r.set_receiver(2);
+  for (auto _ : state) {
+    for (std::int64_t k = 0; k < per_commit; ++k, ++rows) {
+      r.set_t_s(0.031 * static_cast<double>(rows));
+      r.set_gene_index(static_cast<std::uint32_t>(rows % 10));
+      r.set_value(0.001f * static_cast<float>(rows % 1000));
+      t.db->add_reception(0, r);
+    }
+    t.db->commit();
+  }
+  state.SetItemsProcessed(rows);
+}
+BENCHMARK(BM_Receptions)->Arg(1000)->Arg(100000)->Unit(benchmark::kMillisecond);
+
+void BM_GenerationReports(benchmark::State& state) {
+  TempDb t("generations");
+  adea::proto::GenerationReport g;
+  g.set_robot(0);
+  for (int m = 0; m < 10; ++m) {
+    auto* o = g.add_outcomes();
+    o->set_index(static_cast<std::uint32_t>(m));
+    o->set_utility(0.1f * static_cast<float>(m));
+    o->set_steps_run(1500);
+    auto* genome = g.add_genomes();
+    for (int i = 0; i < 10; ++i) {
+      genome->add_genes(0.01f * static_cast<float>(i * m));
+    }
+  }
+  *g.mutable_best_genome() = g.genomes(9);
+  std::uint32_t generation = 0;
+  for (auto _ : state) {
+    g.set_generation(generation++);
+    t.db->add_generation(0, g);
+    t.db->commit();
+  }
+  state.SetItemsProcessed(generation);
+}
+BENCHMARK(BM_GenerationReports)->Unit(benchmark::kMicrosecond);
+
+} // namespace

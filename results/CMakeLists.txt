@@ -1,0 +1,11 @@
+# results/: what a run leaves behind. The results database (SQLite: schema, transactions, the
+# experiment's runs table), its background writer, the recorder actor every report goes through,
+# and the CSV export.
+adea_add_library(adea_results
+  csv_export.cpp
+  db_writer.cpp
+  recorder.cpp
+  results_db.cpp
+  results_db_runs.cpp)
+target_link_libraries(adea_results PUBLIC adea_runtime adea_sim adea_proto SQLite::SQLite3
+                                          Threads::Threads)

@@ -1,0 +1,126 @@
+#include "results/csv_export.hpp"
+
+#include <sqlite3.h>
+
+#include <charconv>
+#include <filesystem>
+#include <fstream>
+#include <memory>
+#include <stdexcept>
+
+#include "results/sqlite_util.hpp"
+
+namespace adea::results {
+
+namespace {
+
+struct DbCloser {
+  void operator()(sqlite3* db) const { sqlite3_close_v2(db); }
+};
+using results::sqlite::Stmt;
+
+// `v` in double quotes, its own quotes doubled: a CSV field's and SQL identifier's quoting alike.
+std::string double_quoted(const std::string& v) {
+  std::string q = "\"";
+  for (const char c : v) {
+    q += c == '"' ? std::string("\"\"") : std::string(1, c);
+  }
+  return q + "\"";
+}
+
+std::string csv_field(sqlite3_stmt* s, int i) {
+  switch (sqlite3_column_type(s, i)) {
+  case SQLITE_NULL:
+    return "";
+  case SQLITE_INTEGER:
+    return std::to_string(sqlite3_column_int64(s, i));
+  case SQLITE_FLOAT: {
+    char buf[32];
+    const auto r = std::to_chars(buf, buf + sizeof buf, sqlite3_column_double(s, i));
+    return std::string(buf, r.ptr);
+  }
+  default: {
+    std::string v = results::sqlite::column_text(s, i);
+    return v.find_first_of(",\"\r\n") == std::string::npos ? v : double_quoted(v);
+  }
+  }
+}
+
+} // namespace
+
+std::vector<ExportedTable> export_csv(const std::string& db_path, const std::string& out_dir) {
+  if (!std::filesystem::exists(db_path)) {
+    throw std::runtime_error(db_path + ": no such file (run `adea experiment` or `adea swarm` "
+                                       "into that directory first)");
+  }
+  sqlite3* raw = nullptr;
+  const int rc = sqlite3_open_v2(db_path.c_str(), &raw, SQLITE_OPEN_READONLY, nullptr);
+  std::unique_ptr<sqlite3, DbCloser> db(raw);
+  const auto fail = [&](const std::string& what) {
+    throw std::runtime_error(db_path + ": " + what + ": " +
+                             (raw ? sqlite3_errmsg(raw) : "out of memory"));
+  };
+  if (rc != SQLITE_OK) {
+    fail("cannot open");
+  }
+  sqlite3_busy_timeout(raw, 5000);
+
+  std::vector<std::string> tables;
+  {
+    sqlite3_stmt* s = nullptr;
+    if (sqlite3_prepare_v2(raw,
+                           "SELECT name FROM sqlite_master WHERE type = 'table' AND name NOT "
+                           "LIKE 'sqlite_%' ORDER BY name",
+                           -1, &s, nullptr) != SQLITE_OK) {
+      fail("cannot list the tables");
+    }
+    Stmt guard(s);
+    while (sqlite3_step(s) == SQLITE_ROW) {
+      tables.emplace_back(reinterpret_cast<const char*>(sqlite3_column_text(s, 0)));
+    }
+  }
+
+  std::error_code ec;
+  std::filesystem::create_directories(out_dir, ec);
+  if (ec) {
+    throw std::runtime_error("cannot create " + out_dir + ": " + ec.message());
+  }
+  std::vector<ExportedTable> out;
+  for (const auto& table : tables) {
+    ExportedTable t{table, (std::filesystem::path(out_dir) / (table + ".csv")).string(), 0};
+    std::ofstream file(t.file, std::ios::binary | std::ios::trunc);
+    if (!file) {
+      throw std::runtime_error("cannot write " + t.file);
+    }
+    sqlite3_stmt* s = nullptr;
+    // a full scan: rowid order, the order the rows were recorded in
+    if (sqlite3_prepare_v2(raw, ("SELECT * FROM " + double_quoted(table)).c_str(), -1, &s,
+                           nullptr) != SQLITE_OK) {
+      fail("cannot read table " + table);
+    }
+    Stmt guard(s);
+    const int columns = sqlite3_column_count(s);
+    for (int i = 0; i < columns; ++i) {
+      file << (i ? "," : "") << sqlite3_column_name(s, i);
+    }
+    file << '\n';
+    int step;
+    while ((step = sqlite3_step(s)) == SQLITE_ROW) {
+      for (int i = 0; i < columns; ++i) {
+        file << (i ? "," : "") << csv_field(s, i);
+      }
+      file << '\n';
+      ++t.rows;
+    }
+    if (step != SQLITE_DONE) {
+      fail("cannot read table " + table);
+    }
+    if (!file.flush()) {
+      throw std::runtime_error("cannot write " + t.file);
+    }
+    out.push_back(std::move(t));
+  }
+  return out;
+}
+
+} // namespace adea::results

@@ -1,0 +1,407 @@
+#include "results/results_db.hpp"
+
+#include <filesystem>
+#include <stdexcept>
+#include <system_error>
+#include <utility>
+
+#include <sqlite3.h>
+
+#include "results/sqlite_util.hpp"
+#include "sim/controller.hpp"
+
+namespace adea::results {
+
+namespace {
+
+constexpr const char* kSchema = R"sql(
+CREATE TABLE IF NOT EXISTS meta (
+  key   TEXT PRIMARY KEY NOT NULL,
+  value TEXT NOT NULL
+);
+CREATE TABLE IF NOT EXISTS generations (
+  run                 INTEGER NOT NULL,
+  robot               INTEGER NOT NULL,
+  generation          INTEGER NOT NULL,
+  best_utility        REAL    NOT NULL,
+  mean_utility        REAL    NOT NULL,
+  best_genome         TEXT    NOT NULL,
+  t_start             REAL    NOT NULL,
+  t_end               REAL    NOT NULL,
+  simulated_steps     INTEGER NOT NULL,
+  aborted_evaluations INTEGER NOT NULL,
+  PRIMARY KEY (run, robot, generation)
+);
+CREATE TABLE IF NOT EXISTS evaluations (
+  run        INTEGER NOT NULL,
+  robot      INTEGER NOT NULL,
+  generation INTEGER NOT NULL,
+  member     INTEGER NOT NULL,
+  utility    REAL    NOT NULL,
+  steps_run  INTEGER NOT NULL,
+  aborted    INTEGER NOT NULL CHECK (aborted IN (0, 1)),
+  genome     TEXT    NOT NULL,
+  PRIMARY KEY (run, robot, generation, member)
+);
+CREATE TABLE IF NOT EXISTS receptions (
+  run        INTEGER NOT NULL,
+  t          REAL    NOT NULL,
+  sender     INTEGER NOT NULL,
+  receiver   INTEGER NOT NULL,
+  gene_index INTEGER NOT NULL,
+  value      REAL    NOT NULL
+);
+CREATE INDEX IF NOT EXISTS receptions_by_receiver ON receptions (run, receiver, t);
+CREATE TABLE IF NOT EXISTS injections (
+  run              INTEGER NOT NULL,
+  t                REAL    NOT NULL,
+  robot            INTEGER NOT NULL,
+  generation       INTEGER NOT NULL,
+  genome           TEXT    NOT NULL,
+  replaced_utility REAL    NOT NULL,
+  replaced_member  INTEGER NOT NULL,
+  genes_heard      INTEGER NOT NULL
+);
+CREATE INDEX IF NOT EXISTS injections_by_robot ON injections (run, robot, generation);
+CREATE TABLE IF NOT EXISTS runs (
+  run        INTEGER PRIMARY KEY NOT NULL,
+  point      INTEGER NOT NULL,
+  replicate  INTEGER NOT NULL,
+  group_size INTEGER NOT NULL,
+  seed       INTEGER NOT NULL,
+  param      TEXT    NOT NULL DEFAULT '',
+  value      TEXT    NOT NULL DEFAULT '',
+  status     TEXT    NOT NULL CHECK (status IN ('pending', 'running', 'done'))
+);
+)sql";
+
+// Tables keyed by run, in the order delete_run empties them.
+constexpr const char* kRunTables[] = {"generations", "evaluations", "receptions", "injections"};
+
+using sqlite::i64;
+using sqlite::Stmt;
+
+} // namespace
+
+std::string format_genome(const proto::GenomeMsg& genome) {
+  return sim::format_genome({genome.genes().data(), static_cast<std::size_t>(genome.genes_size())});
+}
+
+struct ResultsDb::Statements {
+  Stmt begin, commit, rollback;
+  Stmt savepoint, release, rollback_to;
+  Stmt meta, generation, evaluation, reception, injection;
+  Stmt last_generations;
+  Stmt delete_run[std::size(kRunTables)];
+};
+
+ResultsDb::ResultsDb(std::string path, sqlite3* db) : path_(std::move(path)), db_(db) {}
+
+ResultsDb::ResultsDb(ResultsDb&& other) noexcept
+    : path_(std::move(other.path_)), db_(std::exchange(other.db_, nullptr)),
+      st_(std::move(other.st_)), in_transaction_(std::exchange(other.in_transaction_, false)) {}
+
+ResultsDb& ResultsDb::operator=(ResultsDb&& other) noexcept {
+  if (this != &other) {
+    close();
+    path_ = std::move(other.path_);
+    db_ = std::exchange(other.db_, nullptr);
+    st_ = std::move(other.st_);
+    in_transaction_ = std::exchange(other.in_transaction_, false);
+  }
+  return *this;
+}
+
+ResultsDb::~ResultsDb() {
+  close();
+}
+
+void ResultsDb::close() noexcept {
+  if (!db_) {
+    return;
+  }
+  if (in_transaction_) {
+    try {
+      commit();
+    } catch (...) {
+      sqlite3_exec(db_, "ROLLBACK", nullptr, nullptr, nullptr);
+    }
+  }
+  st_.reset(); // statements before the connection
+  sqlite3_close_v2(db_);
+  db_ = nullptr;
+  in_transaction_ = false;
+}
+
+void ResultsDb::fail(const std::string& what) const {
+  throw std::runtime_error("results database " + path_ + ": " + what + ": " +
+                           (db_ ? sqlite3_errmsg(db_) : "out of memory"));
+}
+
+void ResultsDb::check(int rc, const char* what) const {
+  if (rc != SQLITE_OK && rc != SQLITE_ROW && rc != SQLITE_DONE) {
+    fail(what);
+  }
+}
+
+void ResultsDb::exec(const char* sql) {
+  char* err = nullptr;
+  if (sqlite3_exec(db_, sql, nullptr, nullptr, &err) != SQLITE_OK) {
+    std::string msg = err ? err : sqlite3_errmsg(db_);
+    sqlite3_free(err);
+    throw std::runtime_error("results database " + path_ + ": " + msg);
+  }
+}
+
+ResultsDb ResultsDb::open(const std::string& dir) {
+  const std::filesystem::path d(dir);
+  const std::string path = (d / kFileName).string();
+  std::error_code ec;
+  std::filesystem::create_directories(d, ec);
+  if (ec) {
+    throw std::runtime_error("results database " + path + ": cannot create directory " + dir +
+                             ": " + ec.message());
+  }
+  if (!std::filesystem::is_directory(d, ec)) {
+    throw std::runtime_error("results database " + path + ": " + dir + " is not a directory");
+  }
+
+  sqlite3* raw = nullptr;
+  const int rc =
+      sqlite3_open_v2(path.c_str(), &raw,
+                      SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE | SQLITE_OPEN_NOMUTEX, nullptr);
+  ResultsDb db(path, raw); // owns raw even on failure
+  if (rc != SQLITE_OK) {
+    db.fail("cannot open");
+  }
+  sqlite3_extended_result_codes(raw, 1);
+  // A reader (a researcher's script during the run) may hold the file briefly.
+  sqlite3_busy_timeout(raw, 5000);
+
+  // Journal first: it also proves the file is a database (a foreign file fails here).
+  {
+    sqlite3_stmt* s = nullptr;
+    db.check(sqlite3_prepare_v2(raw, "PRAGMA journal_mode=WAL", -1, &s, nullptr),
+             "cannot set the journal mode");
+    Stmt guard(s);
+    db.check(sqlite3_step(s), "cannot set the journal mode");
+    const auto* mode = reinterpret_cast<const char*>(sqlite3_column_text(s, 0));
+    if (!mode || std::string(mode) != "wal") {
+      throw std::runtime_error("results database " + path + ": WAL journal refused (mode " +
+                               (mode ? mode : "?") + ")");
+    }
+  }
+  db.exec("PRAGMA synchronous=NORMAL");
+
+  int version = 0;
+  {
+    sqlite3_stmt* s = nullptr;
+    db.check(sqlite3_prepare_v2(raw, "PRAGMA user_version", -1, &s, nullptr),
+             "cannot read the schema version");
+    Stmt guard(s);
+    db.check(sqlite3_step(s), "cannot read the schema version");
+    version = sqlite3_column_int(s, 0);
+  }
+  if (version > kSchemaVersion) {
+    throw std::runtime_error("results database " + path + ": schema version " +
+                             std::to_string(version) + " is newer than this adea's (" +
+                             std::to_string(kSchemaVersion) + ")");
+  }
+  db.exec("BEGIN IMMEDIATE");
+  db.exec(kSchema);
+  db.exec(("PRAGMA user_version=" + std::to_string(kSchemaVersion)).c_str());
+  db.exec("COMMIT");
+
+  auto prep = [&](Stmt& out, const std::string& sql) {
+    sqlite3_stmt* s = nullptr;
+    db.check(sqlite3_prepare_v3(raw, sql.c_str(), -1, SQLITE_PREPARE_PERSISTENT, &s, nullptr),
+             ("cannot prepare \"" + sql + "\"").c_str());
+    out.reset(s);
+  };
+  db.st_ = std::make_unique<Statements>();
+  auto& st = *db.st_;
+  prep(st.begin, "BEGIN IMMEDIATE");
+  prep(st.commit, "COMMIT");
+  prep(st.rollback, "ROLLBACK");
+  prep(st.savepoint, "SAVEPOINT add_generation");
+  prep(st.release, "RELEASE add_generation");
+  prep(st.rollback_to, "ROLLBACK TO add_generation");
+  prep(st.meta, "INSERT INTO meta (key, value) VALUES (?1, ?2) "
+                "ON CONFLICT (key) DO UPDATE SET value = excluded.value");
+  prep(st.generation,
+       "INSERT INTO generations (run, robot, generation, best_utility, mean_utility, best_genome, "
+       "t_start, t_end, simulated_steps, aborted_evaluations) "
+       "VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10)");
+  prep(st.evaluation,
+       "INSERT INTO evaluations (run, robot, generation, member, utility, steps_run, aborted, "
+       "genome) VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8)");
+  prep(st.reception, "INSERT INTO receptions (run, t, sender, receiver, gene_index, value) "
+                     "VALUES (?1, ?2, ?3, ?4, ?5, ?6)");
+  prep(st.injection, "INSERT INTO injections (run, t, robot, generation, genome, replaced_utility, "
+                     "replaced_member, genes_heard) VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8)");
+  prep(st.last_generations,
+       "SELECT robot, MAX(generation) FROM generations WHERE run = ?1 GROUP BY robot");
+  for (std::size_t i = 0; i < std::size(kRunTables); ++i) {
+    prep(st.delete_run[i], std::string("DELETE FROM ") + kRunTables[i] + " WHERE run = ?1");
+  }
+  return db;
+}
+
+namespace {
+// Runs a bound statement to completion and resets it for the next row, whatever the outcome.
+int run_stmt(sqlite3_stmt* s) {
+  const int rc = sqlite3_step(s);
+  sqlite3_reset(s);
+  sqlite3_clear_bindings(s);
+  return rc;
+}
+} // namespace
+
+void ResultsDb::begin() {
+  if (!in_transaction_) {
+    check(run_stmt(st_->begin.get()), "cannot begin a transaction");
+    in_transaction_ = true;
+  }
+}
+
+void ResultsDb::commit() {
+  if (!in_transaction_) {
+    return;
+  }
+  const int rc = run_stmt(st_->commit.get());
+  if (rc != SQLITE_DONE) {
+    // A failed COMMIT may leave the transaction open; abandon it so the next one starts clean.
+    const std::string msg = sqlite3_errmsg(db_);
+    if (!sqlite3_get_autocommit(db_)) {
+      run_stmt(st_->rollback.get());
+    }
+    in_transaction_ = false;
+    throw std::runtime_error("results database " + path_ + ": commit failed: " + msg);
+  }
+  in_transaction_ = false;
+}
+
+void ResultsDb::set_meta(const std::string& key, const std::string& value) {
+  begin();
+  auto* s = st_->meta.get();
+  sqlite3_bind_text(s, 1, key.data(), static_cast<int>(key.size()), SQLITE_TRANSIENT);
+  sqlite3_bind_text(s, 2, value.data(), static_cast<int>(value.size()), SQLITE_TRANSIENT);
+  check(run_stmt(s), "cannot write meta");
+}
+
+void ResultsDb::add_generation(std::uint32_t run, const proto::GenerationReport& report) {
+  const int n = report.outcomes_size();
+  if (report.genomes_size() != n) {
+    throw std::invalid_argument(
+        "results database: generation " + std::to_string(report.generation()) + " of robot " +
+        std::to_string(report.robot()) + " has " + std::to_string(n) + " outcomes but " +
+        std::to_string(report.genomes_size()) + " genomes");
+  }
+  std::int64_t aborted = 0;
+  for (int i = 0; i < n; ++i) {
+    const auto& o = report.outcomes(i);
+    if (o.index() != static_cast<std::uint32_t>(i)) {
+      throw std::invalid_argument("results database: generation " +
+                                  std::to_string(report.generation()) + " of robot " +
+                                  std::to_string(report.robot()) + ": outcome " +
+                                  std::to_string(i) + " has index " + std::to_string(o.index()));
+    }
+    aborted += o.aborted() ? 1 : 0;
+  }
+
+  begin();
+  check(run_stmt(st_->savepoint.get()), "cannot open a savepoint");
+  try {
+    auto* s = st_->generation.get();
+    const std::string best = format_genome(report.best_genome());
+    sqlite3_bind_int64(s, 1, run);
+    sqlite3_bind_int64(s, 2, report.robot());
+    sqlite3_bind_int64(s, 3, report.generation());
+    sqlite3_bind_double(s, 4, static_cast<double>(report.best_utility()));
+    sqlite3_bind_double(s, 5, static_cast<double>(report.mean_utility()));
+    sqlite3_bind_text(s, 6, best.data(), static_cast<int>(best.size()), SQLITE_STATIC);
+    sqlite3_bind_double(s, 7, report.t_start_s());
+    sqlite3_bind_double(s, 8, report.t_end_s());
+    sqlite3_bind_int64(s, 9, i64(report.simulated_steps()));
+    sqlite3_bind_int64(s, 10, aborted);
+    if (run_stmt(s) != SQLITE_DONE) {
+      fail("cannot record generation " + std::to_string(report.generation()) + " of robot " +
+           std::to_string(report.robot()) + " (run " + std::to_string(run) + ")");
+    }
+
+    auto* e = st_->evaluation.get();
+    for (int i = 0; i < n; ++i) {
+      const auto& o = report.outcomes(i);
+      const std::string genome = format_genome(report.genomes(i));
+      sqlite3_bind_int64(e, 1, run);
+      sqlite3_bind_int64(e, 2, report.robot());
+      sqlite3_bind_int64(e, 3, report.generation());
+      sqlite3_bind_int64(e, 4, i);
+      sqlite3_bind_double(e, 5, static_cast<double>(o.utility()));
+      sqlite3_bind_int64(e, 6, o.steps_run());
+      sqlite3_bind_int64(e, 7, o.aborted() ? 1 : 0);
+      sqlite3_bind_text(e, 8, genome.data(), static_cast<int>(genome.size()), SQLITE_STATIC);
+      if (run_stmt(e) != SQLITE_DONE) {
+        fail("cannot record evaluation " + std::to_string(i) + " of generation " +
+             std::to_string(report.generation()) + " of robot " + std::to_string(report.robot()));
+      }
+    }
+  } catch (...) {
+    run_stmt(st_->rollback_to.get());
+    run_stmt(st_->release.get());
+    throw;
+  }
+  check(run_stmt(st_->release.get()), "cannot release a savepoint");
+}
+
+void ResultsDb::add_reception(std::uint32_t run, const proto::Reception& r) {
+  begin();
+  auto* s = st_->reception.get();
+  sqlite3_bind_int64(s, 1, run);
+  sqlite3_bind_double(s, 2, r.t_s());
+  sqlite3_bind_int64(s, 3, r.sender());
+  sqlite3_bind_int64(s, 4, r.receiver());
+  sqlite3_bind_int64(s, 5, r.gene_index());
+  sqlite3_bind_double(s, 6, static_cast<double>(r.value()));
+  check(run_stmt(s), "cannot record a reception");
+}
+
+void ResultsDb::add_injection(std::uint32_t run, const proto::Injection& in) {
+  begin();
+  auto* s = st_->injection.get();
+  const std::string genome = format_genome(in.genome());
+  sqlite3_bind_int64(s, 1, run);
+  sqlite3_bind_double(s, 2, in.t_s());
+  sqlite3_bind_int64(s, 3, in.robot());
+  sqlite3_bind_int64(s, 4, in.generation());
+  sqlite3_bind_text(s, 5, genome.data(), static_cast<int>(genome.size()), SQLITE_STATIC);
+  sqlite3_bind_double(s, 6, static_cast<double>(in.replaced_utility()));
+  sqlite3_bind_int64(s, 7, in.replaced_index());
+  sqlite3_bind_int64(s, 8, in.genes_heard());
+  check(run_stmt(s), "cannot record an injection");
+}
+
+std::map<std::uint32_t, std::uint32_t> ResultsDb::last_generations(std::uint32_t run) const {
+  std::map<std::uint32_t, std::uint32_t> out;
+  auto* s = st_->last_generations.get();
+  sqlite3_bind_int64(s, 1, run);
+  int rc;
+  while ((rc = sqlite3_step(s)) == SQLITE_ROW) {
+    out[static_cast<std::uint32_t>(sqlite3_column_int64(s, 0))] =
+        static_cast<std::uint32_t>(sqlite3_column_int64(s, 1));
+  }
+  sqlite3_reset(s);
+  sqlite3_clear_bindings(s);
+  check(rc, "cannot read the last generations");
+  return out;
+}
+
+void ResultsDb::delete_run(std::uint32_t run) {
+  begin();
+  for (auto& d : st_->delete_run) {
+    sqlite3_bind_int64(d.get(), 1, run);
+    check(run_stmt(d.get()), "cannot delete a run");
+  }
+}
+
+} // namespace adea::results

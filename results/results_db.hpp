@@ -1,0 +1,122 @@
+#pragma once
+// The results database of a run: DIR/results.sqlite, the one file a researcher needs to redo every
+// figure without rerunning (design.md, "Results"). A plain class, not an actor: whoever owns it
+// (the swarm's recorder) calls it from one thread at a time; it is not thread-safe.
+//
+// Writing is transactional. Every add_* and set_meta goes into one open transaction that commit()
+// closes; a process killed at any instant leaves a valid file holding exactly the rows of the
+// transactions committed before it died (WAL journal, synchronous=NORMAL: durable against a killed
+// process; an operating-system crash or power cut may lose the last commits, never the file).
+// Call commit() at every point the run has "reported" something, e.g. after each generation.
+//
+// Schema (the table and column names are a contract with researchers' scripts; see the README).
+// Every table but meta carries `run`: 0 for a single `adea swarm` run, the experiment's run
+// number for `adea experiment`. Utilities, genes and virtual times are stored as REAL (double),
+// exactly the float/double the run computed. Genomes are TEXT: comma-separated %.9g floats, the
+// form `adea evaluate --genome` takes, which round-trips every float exactly.
+//
+//   generations(run, robot, generation, best_utility, mean_utility, best_genome, t_start, t_end,
+//               simulated_steps, aborted_evaluations)       PK (run, robot, generation)
+//   evaluations(run, robot, generation, member, utility, steps_run, aborted, genome)
+//                                                            PK (run, robot, generation, member)
+//   receptions(run, t, sender, receiver, gene_index, value)  index (run, receiver, t); by sender
+//                                                            is a scan (an index costs ~1/3 more
+//                                                            per insert, the busiest table)
+//   injections(run, t, robot, generation, genome, replaced_utility, replaced_member, genes_heard)
+//                                                            index (run, robot, generation)
+//   meta(key PRIMARY KEY, value)                             config, seed, robots, version, ...
+//   runs(run PRIMARY KEY, point, replicate, group_size, seed, param, value, status)
+//        `adea experiment`'s plan: one row per swarm run; status pending | running | done; param
+//        and value the swept config field and its value ('' without a sweep). Empty otherwise.
+//
+// PRAGMA user_version holds the schema version (kSchemaVersion); opening a file written by a
+// newer schema throws.
+#include <cstdint>
+#include <map>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "adea/evolution.pb.h"
+#include "adea/records.pb.h"
+
+struct sqlite3;
+struct sqlite3_stmt;
+
+namespace adea::results {
+
+// "0.5,-0.25,..." : %.9g per gene, as `adea evaluate --genome` reads it.
+std::string format_genome(const proto::GenomeMsg& genome);
+
+class ResultsDb {
+public:
+  static constexpr int kSchemaVersion = 1;
+  static constexpr const char* kFileName = "results.sqlite";
+
+  // Creates or opens DIR/results.sqlite, creating DIR (and its parents) if missing and the
+  // tables and indices if missing; an existing database is appended to. Throws
+  // std::runtime_error naming the path and the cause (SQLite's message, or the filesystem's).
+  static ResultsDb open(const std::string& dir);
+
+  ResultsDb(ResultsDb&&) noexcept;
+  ResultsDb& operator=(ResultsDb&&) noexcept;
+  ResultsDb(const ResultsDb&) = delete;
+  ResultsDb& operator=(const ResultsDb&) = delete;
+  ~ResultsDb(); // commits what is pending (errors are swallowed: call commit() to see them)
+
+  // Inserts or replaces one meta row.
+  void set_meta(const std::string& key, const std::string& value);
+  // One generations row and one evaluations row per outcome (member = position, the genome from
+  // report.genomes() at the same position), all or nothing. Throws std::invalid_argument if
+  // genomes and outcomes differ in number or an outcome's index is not its position, and
+  // std::runtime_error if the generation is already recorded for this run and robot.
+  void add_generation(std::uint32_t run, const proto::GenerationReport& report);
+  void add_reception(std::uint32_t run, const proto::Reception& r);
+  void add_injection(std::uint32_t run, const proto::Injection& i);
+
+  // Closes the pending transaction (if any): its rows survive whatever happens to the process.
+  void commit();
+
+  // For resume: robot -> last generation recorded for that run (pending rows included).
+  std::map<std::uint32_t, std::uint32_t> last_generations(std::uint32_t run) const;
+  // Deletes every row of that run from the swarm tables (not runs), in the pending transaction.
+  void delete_run(std::uint32_t run);
+
+  // --- The experiment's runs table (results_db_runs.cpp) ---
+  struct RunRow {
+    std::uint32_t run = 0, point = 0, replicate = 0, group_size = 0;
+    std::uint64_t seed = 0; // at most INT64_MAX
+    std::string param, value;
+    std::string status = "pending";
+  };
+  // Inserts the row; a row already there for that run is left as it is (resume).
+  void add_run(const RunRow& row);
+  void set_run_status(std::uint32_t run, const std::string& status);
+  std::vector<RunRow> runs() const; // by run
+  std::optional<std::string> meta(const std::string& key) const;
+  std::uint64_t count_rows(const std::string& table) const;
+  // Copies every row of `run` in the swarm tables of the results database at `source_path` into
+  // this one and marks the run done, in one transaction of its own (commits what is pending
+  // first): a run is then either wholly in this database with status done, or not at all.
+  void import_run(const std::string& source_path, std::uint32_t run);
+
+  const std::string& path() const { return path_; }
+
+private:
+  struct Statements;
+  ResultsDb(std::string path, sqlite3* db);
+
+  void begin(); // opens the transaction if none is pending
+  [[noreturn]] void fail(const std::string& what) const;
+  void check(int rc, const char* what) const; // throws unless rc is SQLITE_OK/ROW/DONE
+  void exec(const char* sql);
+  void close() noexcept;
+
+  std::string path_;
+  sqlite3* db_ = nullptr;
+  std::unique_ptr<Statements> st_;
+  bool in_transaction_ = false;
+};
+
+} // namespace adea::results

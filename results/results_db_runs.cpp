@@ -1,0 +1,158 @@
+// ResultsDb's experiment side: the runs table, meta lookups and importing a finished run from a
+// run's own database. Rare operations, so each prepares its statement when called.
+#include <sqlite3.h>
+
+#include <stdexcept>
+
+#include "results/results_db.hpp"
+#include "results/sqlite_util.hpp"
+
+namespace adea::results {
+
+namespace {
+
+using sqlite::bind_text;
+using sqlite::column_text;
+using sqlite::Stmt;
+
+// The swarm tables' columns, `run` first: what import_run copies.
+constexpr const char* kCopies[] = {
+    "INSERT INTO main.generations SELECT run, robot, generation, best_utility, mean_utility, "
+    "best_genome, t_start, t_end, simulated_steps, aborted_evaluations FROM part.generations "
+    "WHERE run = ?1 ORDER BY robot, generation",
+    "INSERT INTO main.evaluations SELECT run, robot, generation, member, utility, steps_run, "
+    "aborted, genome FROM part.evaluations WHERE run = ?1 ORDER BY robot, generation, member",
+    // rowid order is the order the run recorded them in
+    "INSERT INTO main.receptions SELECT run, t, sender, receiver, gene_index, value FROM "
+    "part.receptions WHERE run = ?1 ORDER BY rowid",
+    "INSERT INTO main.injections SELECT run, t, robot, generation, genome, replaced_utility, "
+    "replaced_member, genes_heard FROM part.injections WHERE run = ?1 ORDER BY rowid",
+};
+
+} // namespace
+
+void ResultsDb::add_run(const RunRow& row) {
+  if (row.seed > static_cast<std::uint64_t>(INT64_MAX)) {
+    throw std::out_of_range("results database: run seed " + std::to_string(row.seed) +
+                            " exceeds SQLite's INTEGER range");
+  }
+  begin();
+  sqlite3_stmt* raw = nullptr;
+  check(sqlite3_prepare_v2(db_,
+                           "INSERT INTO runs (run, point, replicate, group_size, seed, param, "
+                           "value, status) VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8) "
+                           "ON CONFLICT (run) DO NOTHING",
+                           -1, &raw, nullptr),
+        "cannot prepare a runs insert");
+  Stmt s(raw);
+  sqlite3_bind_int64(raw, 1, row.run);
+  sqlite3_bind_int64(raw, 2, row.point);
+  sqlite3_bind_int64(raw, 3, row.replicate);
+  sqlite3_bind_int64(raw, 4, row.group_size);
+  sqlite3_bind_int64(raw, 5, static_cast<std::int64_t>(row.seed));
+  bind_text(raw, 6, row.param);
+  bind_text(raw, 7, row.value);
+  bind_text(raw, 8, row.status);
+  check(sqlite3_step(raw), ("cannot record run " + std::to_string(row.run)).c_str());
+}
+
+void ResultsDb::set_run_status(std::uint32_t run, const std::string& status) {
+  begin();
+  sqlite3_stmt* raw = nullptr;
+  check(sqlite3_prepare_v2(db_, "UPDATE runs SET status = ?2 WHERE run = ?1", -1, &raw, nullptr),
+        "cannot prepare a runs update");
+  Stmt s(raw);
+  sqlite3_bind_int64(raw, 1, run);
+  bind_text(raw, 2, status);
+  check(sqlite3_step(raw), ("cannot set the status of run " + std::to_string(run)).c_str());
+}
+
+std::vector<ResultsDb::RunRow> ResultsDb::runs() const {
+  sqlite3_stmt* raw = nullptr;
+  check(sqlite3_prepare_v2(db_,
+                           "SELECT run, point, replicate, group_size, seed, param, value, status "
+                           "FROM runs ORDER BY run",
+                           -1, &raw, nullptr),
+        "cannot read the runs");
+  Stmt s(raw);
+  std::vector<RunRow> out;
+  int rc;
+  while ((rc = sqlite3_step(raw)) == SQLITE_ROW) {
+    RunRow r;
+    r.run = static_cast<std::uint32_t>(sqlite3_column_int64(raw, 0));
+    r.point = static_cast<std::uint32_t>(sqlite3_column_int64(raw, 1));
+    r.replicate = static_cast<std::uint32_t>(sqlite3_column_int64(raw, 2));
+    r.group_size = static_cast<std::uint32_t>(sqlite3_column_int64(raw, 3));
+    r.seed = static_cast<std::uint64_t>(sqlite3_column_int64(raw, 4));
+    r.param = column_text(raw, 5);
+    r.value = column_text(raw, 6);
+    r.status = column_text(raw, 7);
+    out.push_back(std::move(r));
+  }
+  check(rc, "cannot read the runs");
+  return out;
+}
+
+std::optional<std::string> ResultsDb::meta(const std::string& key) const {
+  sqlite3_stmt* raw = nullptr;
+  check(sqlite3_prepare_v2(db_, "SELECT value FROM meta WHERE key = ?1", -1, &raw, nullptr),
+        "cannot read meta");
+  Stmt s(raw);
+  bind_text(raw, 1, key);
+  const int rc = sqlite3_step(raw);
+  check(rc, "cannot read meta");
+  if (rc != SQLITE_ROW) {
+    return std::nullopt;
+  }
+  return column_text(raw, 0);
+}
+
+std::uint64_t ResultsDb::count_rows(const std::string& table) const {
+  sqlite3_stmt* raw = nullptr;
+  // The name is quoted as an identifier: a table name, never a value from a user's data.
+  std::string quoted = "\"";
+  for (const char c : table) {
+    quoted += c == '"' ? std::string("\"\"") : std::string(1, c);
+  }
+  quoted += '"';
+  check(sqlite3_prepare_v2(db_, ("SELECT COUNT(*) FROM " + quoted).c_str(), -1, &raw, nullptr),
+        ("cannot count the rows of " + table).c_str());
+  Stmt s(raw);
+  check(sqlite3_step(raw), ("cannot count the rows of " + table).c_str());
+  return static_cast<std::uint64_t>(sqlite3_column_int64(raw, 0));
+}
+
+void ResultsDb::import_run(const std::string& source_path, std::uint32_t run) {
+  commit(); // ATTACH is refused inside a transaction
+  {
+    sqlite3_stmt* raw = nullptr;
+    check(sqlite3_prepare_v2(db_, "ATTACH DATABASE ?1 AS part", -1, &raw, nullptr),
+          "cannot prepare ATTACH");
+    Stmt s(raw);
+    bind_text(raw, 1, source_path);
+    check(sqlite3_step(raw), ("cannot attach " + source_path).c_str());
+  }
+  try {
+    begin();
+    for (const char* sql : kCopies) {
+      sqlite3_stmt* raw = nullptr;
+      check(sqlite3_prepare_v2(db_, sql, -1, &raw, nullptr), "cannot prepare a run import");
+      Stmt s(raw);
+      sqlite3_bind_int64(raw, 1, run);
+      check(sqlite3_step(raw),
+            ("cannot import run " + std::to_string(run) + " from " + source_path).c_str());
+    }
+    set_run_status(run, "done");
+    commit();
+  } catch (...) {
+    if (in_transaction_) {
+      sqlite3_exec(db_, "ROLLBACK", nullptr, nullptr, nullptr);
+      in_transaction_ = false;
+    }
+    sqlite3_exec(db_, "DETACH DATABASE part", nullptr, nullptr, nullptr);
+    throw;
+  }
+  exec("DETACH DATABASE part");
+}
+
+} // namespace adea::results

@@ -1,0 +1,130 @@
+#include "robot/ga_actor.hpp"
+
+#include <chrono>
+
+#include "adea/records.pb.h"
+#include "robot/genome_codec.hpp"
+#include "runtime/runtime.hpp"
+
+namespace adea::robot {
+
+GaActor::GaActor(GaActorConfig config) : config_(std::move(config)) {
+  sim::Rng rng(sim::derive_seed(config_.seed, config_.robot, sim::StreamPurpose::ga_init));
+  population_ = sim::initial_population(config_.params, rng);
+  on<proto::StartEvolution>(
+      [this](proto::StartEvolution&&, runtime::Context& ctx) { start_generation(ctx); });
+  on<proto::GenerationEvaluated>([this](proto::GenerationEvaluated&& m, runtime::Context& ctx) {
+    generation_evaluated(std::move(m), ctx);
+  });
+}
+
+void GaActor::start_generation(runtime::Context& ctx) {
+  generation_start_ = ctx.now();
+  proto::EvaluateGeneration request;
+  request.set_generation(generation_);
+  const auto n = static_cast<std::uint32_t>(population_.size());
+  for (std::uint32_t i = 0; i < n; ++i) {
+    *request.add_genomes() = to_msg(population_[i]);
+    request.add_seeds(sim::evaluation_seed(config_.seed, config_.robot, generation_, n, i));
+  }
+  ctx.send(config_.sim_pool, std::move(request));
+}
+
+void GaActor::generation_evaluated(proto::GenerationEvaluated&& result, runtime::Context& ctx) {
+  std::vector<float> utilities;
+  for (const auto& o : result.outcomes()) {
+    utilities.push_back(o.utility());
+  }
+  const auto order = sim::rank_by_utility(utilities);
+  double sum = 0.0;
+  for (float u : utilities) {
+    sum += u;
+  }
+
+  proto::GenerationReport report;
+  report.set_robot(config_.robot);
+  report.set_generation(generation_);
+  report.set_best_utility(utilities[order[0]]);
+  report.set_mean_utility(static_cast<float>(sum / static_cast<double>(utilities.size())));
+  *report.mutable_best_genome() = to_msg(population_[order[0]]);
+  report.set_t_start_s(runtime::to_seconds(generation_start_));
+  report.set_t_end_s(runtime::to_seconds(ctx.now()));
+  report.set_simulated_steps(result.simulated_steps());
+  for (const auto& genome : population_) {
+    *report.add_genomes() = to_msg(genome);
+  }
+  *report.mutable_outcomes() = std::move(*result.mutable_outcomes());
+  if (config_.observer) {
+    ctx.send(config_.observer, std::move(report));
+  }
+
+  instantiate(population_[order[0]], ctx);
+
+  sim::Rng rng(
+      sim::derive_seed(config_.seed, config_.robot, sim::StreamPurpose::ga_mutation, generation_));
+  next_ = sim::select_and_mutate(config_.params, population_, utilities, rng);
+  const bool last = config_.generations != 0 && generation_ + 1 >= config_.generations;
+  if (!config_.ir_transceiver || last) {
+    begin_next_generation(ctx);
+    return;
+  }
+  // The collected genome enters after selection and mutation, so that it is evaluated in the
+  // next generation rather than overwritten at once by an elite's child (design.md).
+  ctx.request<proto::CollectedGenome>(
+      config_.ir_transceiver, proto::CollectRequest{}, std::chrono::seconds(10),
+      [this](runtime::Reply<proto::CollectedGenome>&& reply, runtime::Context& c) {
+        if (!reply.ok()) {
+          throw std::runtime_error("GA: the IR transceiver did not answer CollectRequest");
+        }
+        upload_collected(reply.value(), c);
+        begin_next_generation(c);
+      });
+}
+
+void GaActor::instantiate(const sim::Genome& best, runtime::Context& ctx) {
+  proto::Instantiate msg;
+  *msg.mutable_genome() = to_msg(best);
+  msg.set_generation(generation_);
+  if (config_.spi_driver) {
+    ctx.send(config_.spi_driver, msg);
+  }
+  if (config_.ir_transceiver) {
+    ctx.send(config_.ir_transceiver, std::move(msg));
+  }
+}
+
+void GaActor::upload_collected(const proto::CollectedGenome& collected, runtime::Context& ctx) {
+  if (!collected.any_new()) {
+    return; // nothing arrived since the last upload: the population stays as selected
+  }
+  const sim::Genome genome = from_msg(collected.genome());
+  const std::uint32_t replaced = sim::inject(next_, genome);
+  if (config_.observer) {
+    proto::Injection record;
+    record.set_t_s(runtime::to_seconds(ctx.now()));
+    record.set_robot(config_.robot);
+    record.set_generation(generation_ + 1);
+    *record.mutable_genome() = collected.genome();
+    record.set_replaced_utility(next_.inherited_utility[replaced]);
+    record.set_replaced_index(replaced);
+    record.set_genes_heard(collected.genes_heard());
+    ctx.send(config_.observer, std::move(record));
+  }
+}
+
+void GaActor::begin_next_generation(runtime::Context& ctx) {
+  population_ = std::move(next_.genomes);
+  ++generation_;
+  if (config_.generations != 0 && generation_ >= config_.generations) {
+    proto::EvolutionFinished done;
+    done.set_robot(config_.robot);
+    done.set_generations(generation_);
+    if (config_.observer) {
+      ctx.send(config_.observer, std::move(done));
+    }
+    return;
+  }
+  start_generation(ctx);
+}
+
+} // namespace adea::robot

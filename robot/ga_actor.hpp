@@ -1,0 +1,47 @@
+#pragma once
+// The robot's GA as an actor (the paper, section II-D). Each generation it sends its population
+// to its SimPool, and when the evaluations come back it reports the generation, instantiates the
+// best genome (swarm: through the SPI driver and the IR transceiver), selects and mutates, and
+// (swarm) injects the genome collected by infra-red before evaluating the next generation.
+#include <cstdint>
+#include <optional>
+
+#include "adea/evolution.pb.h"
+#include "adea/robot.pb.h"
+#include "runtime/actor.hpp"
+#include "sim/genetic_algorithm.hpp"
+
+namespace adea::robot {
+
+struct GaActorConfig {
+  std::uint32_t robot = 0;
+  std::uint64_t seed = 1;
+  sim::GaParams params;
+  std::uint32_t generations = 30; // 0: evolve until stopped
+  runtime::ActorRef sim_pool;
+  runtime::ActorRef observer; // receives GenerationReport, Injection and EvolutionFinished
+  // In a swarm: where the best genome is instantiated, and where the collected genome comes from.
+  // Empty for a robot evolving alone.
+  runtime::ActorRef spi_driver;
+  runtime::ActorRef ir_transceiver;
+};
+
+class GaActor : public runtime::Actor {
+public:
+  explicit GaActor(GaActorConfig config);
+
+private:
+  void start_generation(runtime::Context& ctx);
+  void generation_evaluated(proto::GenerationEvaluated&& result, runtime::Context& ctx);
+  void instantiate(const sim::Genome& best, runtime::Context& ctx);
+  void upload_collected(const proto::CollectedGenome& collected, runtime::Context& ctx);
+  void begin_next_generation(runtime::Context& ctx);
+
+  GaActorConfig config_;
+  sim::Population population_;
+  std::uint32_t generation_ = 0;
+  runtime::Time generation_start_{0};
+  sim::NextGeneration next_; // selected and mutated, waiting for the collected genome
+};
+
+} // namespace adea::robot

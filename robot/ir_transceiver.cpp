@@ -1,0 +1,112 @@
+#include "robot/ir_transceiver.hpp"
+
+#include <chrono>
+#include <cmath>
+
+#include "adea/records.pb.h"
+#include "robot/genome_codec.hpp"
+#include "runtime/runtime.hpp"
+
+namespace adea::robot {
+
+void CollectedGenome::hear(std::uint32_t index, float value) {
+  value_[index] = value;
+  heard_[index] = true;
+  any_new_ = true;
+}
+
+int CollectedGenome::genes_heard() const {
+  int n = 0;
+  for (bool h : heard_) {
+    n += h ? 1 : 0;
+  }
+  return n;
+}
+
+sim::Genome CollectedGenome::take(const sim::Genome& own) {
+  sim::Genome g = own;
+  for (int i = 0; i < sim::kGenomeLength; ++i) {
+    if (heard_[i]) {
+      g[i] = value_[i];
+    }
+  }
+  any_new_ = false;
+  return g;
+}
+
+IrTransceiver::IrTransceiver(IrTransceiverConfig config) : config_(std::move(config)) {
+  on<proto::Instantiate>([this](proto::Instantiate&& m, runtime::Context& ctx) {
+    const bool first = !instantiated_;
+    instantiated_ = from_msg(m.genome());
+    if (first) {
+      // Broadcasting starts with the first instantiation, so each robot's transmit phase is set by
+      // when its first generation ended: robots do not transmit in lockstep.
+      transmit_next();
+      broadcast_ = ctx.every(config_.gene_period, [this](runtime::Context&) { transmit_next(); });
+      return;
+    }
+    // Every later instantiation re-phases the broadcast: the next gene goes one gene_period from
+    // now (so never while the last one may still be on air), then one every gene_period. With a
+    // phase fixed for the whole run, two robots whose phases differ by less than a gene's air
+    // time would be deaf to each other's genes forever (a robot that is sending does not hear):
+    // every pair would exchange genes in one direction only.
+    ctx.cancel(broadcast_);
+    broadcast_ = ctx.after(config_.gene_period, [this](runtime::Context& c) {
+      transmit_next();
+      broadcast_ = c.every(config_.gene_period, [this](runtime::Context&) { transmit_next(); });
+    });
+  });
+  on<proto::CollectRequest>([this](proto::CollectRequest&&, runtime::Context& ctx) {
+    receive(ctx); // what has arrived up to this instant counts
+    proto::CollectedGenome answer;
+    answer.set_any_new(collected_.any_new());
+    answer.set_genes_heard(static_cast<std::uint32_t>(collected_.genes_heard()));
+    if (instantiated_) {
+      *answer.mutable_genome() = to_msg(collected_.take(*instantiated_));
+    }
+    ctx.reply(std::move(answer));
+  });
+}
+
+void IrTransceiver::started(runtime::Context& ctx) {
+  ctx.every(config_.receive_poll, [this](runtime::Context& c) { receive(c); });
+}
+
+void IrTransceiver::transmit_next() {
+  if (!instantiated_) {
+    return;
+  }
+  proto::GenePacket packet;
+  packet.set_index(cursor_);
+  packet.set_value((*instantiated_)[cursor_]);
+  config_.link->send(packet);
+  cursor_ = (cursor_ + 1) % sim::kGenomeLength;
+}
+
+void IrTransceiver::receive(runtime::Context& ctx) {
+  received_.clear();
+  config_.link->receive(received_); // drained even when unheard, so that nothing piles up
+  if (!instantiated_) {
+    return; // before the first instantiation nothing is collected
+  }
+  const double now_s = runtime::to_seconds(ctx.now());
+  for (const auto& p : received_) {
+    // A malformed gene is noise.
+    if (p.index() >= static_cast<std::uint32_t>(sim::kGenomeLength) ||
+        !(std::fabs(p.value()) <= 1.0f)) {
+      continue;
+    }
+    collected_.hear(p.index(), p.value());
+    if (config_.recorder) {
+      proto::Reception r;
+      r.set_t_s(now_s);
+      r.set_sender(p.sender());
+      r.set_receiver(config_.robot);
+      r.set_gene_index(p.index());
+      r.set_value(p.value());
+      ctx.send(config_.recorder, std::move(r));
+    }
+  }
+}
+
+} // namespace adea::robot

@@ -1,0 +1,44 @@
+#pragma once
+// The robot's SPI driver: every 40 ms, one exchange with the e-puck through hal::SpiBus: the wheel
+// speeds chosen from the previous frame go out, a new sensor frame comes in, and the instantiated
+// controller turns it into the next wheel speeds (one cycle of latency, as on the real link).
+// Before the first instantiation the wheels stand still.
+#include <memory>
+#include <optional>
+
+#include "adea/hal.pb.h"
+#include "adea/robot.pb.h"
+#include "hal/spi_bus.hpp"
+#include "runtime/actor.hpp"
+#include "sim/controller.hpp"
+#include "sim/model.hpp"
+
+namespace adea::robot {
+
+struct SpiDriverConfig {
+  std::shared_ptr<hal::SpiBus> bus;
+  // The robot reads its sensors as its embedded model does: raw / activation_full_scale_raw.
+  float activation_full_scale_raw = 500.0f;
+  float motor_bias = 0.3f;
+  int max_wheel_speed_steps_s = 1000;
+  runtime::Duration period = std::chrono::milliseconds(40);
+};
+
+// What the controller makes of one frame: the wheel command in motor steps per second.
+proto::MotorCommand drive(const sim::Genome& genome, const proto::SensorFrame& frame,
+                          const SpiDriverConfig& config);
+
+class SpiDriver : public runtime::Actor {
+public:
+  explicit SpiDriver(SpiDriverConfig config);
+  void started(runtime::Context& ctx) override;
+
+private:
+  void cycle();
+
+  SpiDriverConfig config_;
+  std::optional<sim::Genome> genome_;
+  proto::MotorCommand next_command_;
+};
+
+} // namespace adea::robot

@@ -1,0 +1,618 @@
+// The results database: every row type read back exactly with plain SQL, commit boundaries
+// surviving a process that dies mid-transaction, appending on reopen, clear errors, and the
+// resume helpers (last_generations, delete_run); the background writer (DbWriter) keeping the
+// order, writing what is queued, and failing the recorder, hence the run, on a failed write.
+#include "results/results_db.hpp"
+
+#include "results/db_writer.hpp"
+#include "results/recorder.hpp"
+#include "runtime/runtime.hpp"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <sqlite3.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <random>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "sim/controller.hpp"
+#include "tests/results/sqlite_rows.hpp"
+
+namespace adea::results {
+namespace {
+
+namespace fs = std::filesystem;
+
+// A fresh directory per test, removed afterwards.
+class ResultsDbTest : public ::testing::Test {
+protected:
+  void SetUp() override {
+    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+    dir_ = fs::temp_directory_path() /
+           ("adea_results_db_" + std::to_string(::getpid()) + "_" + info->name());
+    fs::remove_all(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+  std::string dir() const { return (dir_ / "out").string(); }
+  std::string file() const { return (dir_ / "out" / ResultsDb::kFileName).string(); }
+  fs::path dir_;
+};
+
+// Read-only view of the file through the sqlite3 C API, independent of ResultsDb, with typed
+// cells (SqliteRows, which it extends, gives them as strings).
+class Reader : public test_support::SqliteRows {
+public:
+  using SqliteRows::SqliteRows;
+
+  struct Row {
+    std::vector<sqlite3_value*> cells; // owned copies
+    double d(int i) const { return sqlite3_value_double(cells[i]); }
+    std::int64_t i(int i) const { return sqlite3_value_int64(cells[i]); }
+    std::string s(int i) const {
+      const auto* t = sqlite3_value_text(cells[i]);
+      return t ? reinterpret_cast<const char*>(t) : "<null>";
+    }
+    int type(int i) const { return sqlite3_value_type(cells[i]); }
+  };
+  struct Rows {
+    std::vector<Row> rows;
+    ~Rows() {
+      for (auto& r : rows) {
+        for (auto* v : r.cells) {
+          sqlite3_value_free(v);
+        }
+      }
+    }
+    std::size_t size() const { return rows.size(); }
+    const Row& operator[](std::size_t i) const { return rows.at(i); }
+  };
+
+  Rows query(const std::string& sql) {
+    Rows out;
+    sqlite3_stmt* s = nullptr;
+    if (sqlite3_prepare_v2(db_, sql.c_str(), -1, &s, nullptr) != SQLITE_OK) {
+      ADD_FAILURE() << sql << ": " << sqlite3_errmsg(db_);
+      return out;
+    }
+    int rc;
+    while ((rc = sqlite3_step(s)) == SQLITE_ROW) {
+      Row row;
+      for (int c = 0; c < sqlite3_column_count(s); ++c) {
+        row.cells.push_back(sqlite3_value_dup(sqlite3_column_value(s, c)));
+      }
+      out.rows.push_back(std::move(row));
+    }
+    if (rc != SQLITE_DONE) {
+      ADD_FAILURE() << sql << ": " << sqlite3_errmsg(db_);
+    }
+    sqlite3_finalize(s);
+    return out;
+  }
+  std::int64_t count(const std::string& table_and_where) {
+    const auto r = query("SELECT COUNT(*) FROM " + table_and_where);
+    return r.size() == 1 ? r[0].i(0) : -1;
+  }
+};
+
+proto::GenomeMsg genome_of(std::initializer_list<float> genes) {
+  proto::GenomeMsg g;
+  g.mutable_genes()->Add(genes.begin(), genes.end());
+  return g;
+}
+
+// A report whose values are not exactly representable in decimal, so any rounding shows.
+proto::GenerationReport report(std::uint32_t robot, std::uint32_t generation, int members = 3) {
+  proto::GenerationReport r;
+  r.set_robot(robot);
+  r.set_generation(generation);
+  r.set_t_start_s(100.0 * generation + 1.0 / 3.0);
+  r.set_t_end_s(100.0 * (generation + 1) + 0.1);
+  std::uint64_t steps = 0;
+  float best = -1.0f;
+  double sum = 0.0;
+  for (int m = 0; m < members; ++m) {
+    auto* o = r.add_outcomes();
+    o->set_index(static_cast<std::uint32_t>(m));
+    o->set_utility(0.1f * static_cast<float>(m + 1) + 1e-7f * static_cast<float>(robot));
+    o->set_steps_run(1500u - 7u * static_cast<std::uint32_t>(m));
+    o->set_aborted(m == 1);
+    steps += o->steps_run();
+    best = std::max(best, o->utility());
+    sum += o->utility();
+    *r.add_genomes() = genome_of({1.0f / 3.0f, -0.7f * static_cast<float>(m), 1e-8f,
+                                  static_cast<float>(generation) / 7.0f, -1.0f});
+  }
+  r.set_best_utility(best);
+  r.set_mean_utility(static_cast<float>(sum / members));
+  *r.mutable_best_genome() = r.genomes(members - 1);
+  r.set_simulated_steps(steps);
+  return r;
+}
+
+proto::Reception reception(double t, std::uint32_t sender, std::uint32_t receiver,
+                           std::uint32_t index, float value) {
+  proto::Reception r;
+  r.set_t_s(t);
+  r.set_sender(sender);
+  r.set_receiver(receiver);
+  r.set_gene_index(index);
+  r.set_value(value);
+  return r;
+}
+
+proto::Injection injection(std::uint32_t robot, std::uint32_t generation) {
+  proto::Injection in;
+  in.set_t_s(123.456789012345 + generation);
+  in.set_robot(robot);
+  in.set_generation(generation);
+  *in.mutable_genome() = genome_of({0.1f, -0.2f, 0.3f});
+  in.set_replaced_utility(0.0123456789f);
+  in.set_replaced_index(4);
+  in.set_genes_heard(2);
+  return in;
+}
+
+std::vector<float> parse_genome(const std::string& text) {
+  std::vector<float> out;
+  std::size_t pos = 0;
+  while (pos <= text.size()) {
+    const auto comma = text.find(',', pos);
+    out.push_back(std::strtof(text.substr(pos, comma - pos).c_str(), nullptr));
+    if (comma == std::string::npos) {
+      break;
+    }
+    pos = comma + 1;
+  }
+  return out;
+}
+
+void expect_genome(const std::string& text, const proto::GenomeMsg& genome) {
+  const auto parsed = parse_genome(text);
+  ASSERT_EQ(parsed.size(), static_cast<std::size_t>(genome.genes_size())) << text;
+  for (int i = 0; i < genome.genes_size(); ++i) {
+    EXPECT_EQ(parsed[static_cast<std::size_t>(i)], genome.genes(i)) << text << " gene " << i;
+  }
+}
+
+TEST(ResultsDbFormat, GenomeIsNineSignificantDigitsLikeEvaluateTakes) {
+  EXPECT_EQ(format_genome(genome_of({0.5f, -1.0f, 0.1f, 0.0f})), "0.5,-1,0.100000001,0");
+  EXPECT_EQ(format_genome(genome_of({})), "");
+  // The same text as sim::format_genome, the form `adea evaluate --genome` reads.
+  sim::Genome g{};
+  for (int i = 0; i < sim::kGenomeLength; ++i) {
+    g[static_cast<std::size_t>(i)] = std::sin(static_cast<float>(i) * 1.7f) * 0.999f;
+  }
+  proto::GenomeMsg msg;
+  msg.mutable_genes()->Add(g.begin(), g.end());
+  EXPECT_EQ(format_genome(msg), sim::format_genome(g));
+}
+
+TEST_F(ResultsDbTest, GenerationAndEvaluationsRoundTripExactly) {
+  const auto r = report(3, 7);
+  {
+    auto db = ResultsDb::open(dir());
+    db.add_generation(0, r);
+    db.commit();
+  }
+  Reader rd(file());
+  const auto g = rd.query("SELECT run, robot, generation, best_utility, mean_utility, best_genome, "
+                          "t_start, t_end, simulated_steps, aborted_evaluations FROM generations");
+  ASSERT_EQ(g.size(), 1u);
+  EXPECT_EQ(g[0].i(0), 0);
+  EXPECT_EQ(g[0].i(1), 3);
+  EXPECT_EQ(g[0].i(2), 7);
+  EXPECT_EQ(g[0].type(3), SQLITE_FLOAT);
+  EXPECT_EQ(g[0].d(3), static_cast<double>(r.best_utility()));
+  EXPECT_EQ(g[0].d(4), static_cast<double>(r.mean_utility()));
+  EXPECT_EQ(g[0].s(5), format_genome(r.best_genome()));
+  expect_genome(g[0].s(5), r.best_genome());
+  EXPECT_EQ(g[0].type(6), SQLITE_FLOAT);
+  EXPECT_EQ(g[0].d(6), r.t_start_s());
+  EXPECT_EQ(g[0].d(7), r.t_end_s());
+  EXPECT_EQ(g[0].i(8), static_cast<std::int64_t>(r.simulated_steps()));
+  EXPECT_EQ(g[0].i(9), 1); // member 1 aborted
+
+  const auto e = rd.query("SELECT run, robot, generation, member, utility, steps_run, aborted, "
+                          "genome FROM evaluations ORDER BY member");
+  ASSERT_EQ(e.size(), 3u);
+  for (int m = 0; m < 3; ++m) {
+    const auto& row = e[static_cast<std::size_t>(m)];
+    const auto& o = r.outcomes(m);
+    EXPECT_EQ(row.i(0), 0);
+    EXPECT_EQ(row.i(1), 3);
+    EXPECT_EQ(row.i(2), 7);
+    EXPECT_EQ(row.i(3), m);
+    EXPECT_EQ(row.type(4), SQLITE_FLOAT);
+    EXPECT_EQ(row.d(4), static_cast<double>(o.utility())) << "member " << m;
+    EXPECT_EQ(row.i(5), o.steps_run());
+    EXPECT_EQ(row.i(6), m == 1 ? 1 : 0);
+    expect_genome(row.s(7), r.genomes(m));
+  }
+}
+
+TEST_F(ResultsDbTest, ReceptionsInjectionsAndMetaRoundTripExactly) {
+  const auto rec = reception(12.345678901234567, 2, 5, 17, -0.123456791f);
+  const auto inj = injection(5, 9);
+  {
+    auto db = ResultsDb::open(dir());
+    db.add_reception(4, rec);
+    db.add_injection(4, inj);
+    db.set_meta("seed", "42");
+    db.set_meta("config", "sim { evaluation_steps: 300 }\n");
+    db.set_meta("seed", "43"); // replaces
+    db.commit();
+  }
+  Reader rd(file());
+  const auto r = rd.query("SELECT run, t, sender, receiver, gene_index, value FROM receptions");
+  ASSERT_EQ(r.size(), 1u);
+  EXPECT_EQ(r[0].i(0), 4);
+  EXPECT_EQ(r[0].d(1), rec.t_s());
+  EXPECT_EQ(r[0].i(2), 2);
+  EXPECT_EQ(r[0].i(3), 5);
+  EXPECT_EQ(r[0].i(4), 17);
+  EXPECT_EQ(r[0].type(5), SQLITE_FLOAT);
+  EXPECT_EQ(r[0].d(5), static_cast<double>(rec.value()));
+
+  const auto i = rd.query("SELECT run, t, robot, generation, genome, replaced_utility, "
+                          "replaced_member, genes_heard FROM injections");
+  ASSERT_EQ(i.size(), 1u);
+  EXPECT_EQ(i[0].i(0), 4);
+  EXPECT_EQ(i[0].d(1), inj.t_s());
+  EXPECT_EQ(i[0].i(2), 5);
+  EXPECT_EQ(i[0].i(3), 9);
+  EXPECT_EQ(i[0].s(4), "0.100000001,-0.200000003,0.300000012");
+  expect_genome(i[0].s(4), inj.genome());
+  EXPECT_EQ(i[0].d(5), static_cast<double>(inj.replaced_utility()));
+  EXPECT_EQ(i[0].i(6), 4);
+  EXPECT_EQ(i[0].i(7), 2);
+
+  const auto m = rd.query("SELECT key, value FROM meta ORDER BY key");
+  ASSERT_EQ(m.size(), 2u);
+  EXPECT_EQ(m[0].s(0), "config");
+  EXPECT_EQ(m[0].s(1), "sim { evaluation_steps: 300 }\n");
+  EXPECT_EQ(m[1].s(0), "seed");
+  EXPECT_EQ(m[1].s(1), "43");
+  EXPECT_EQ(rd.query("PRAGMA journal_mode")[0].s(0), "wal");
+}
+
+// The child dies (no destructor, no commit) with rows pending, some of them spilled to the WAL.
+TEST_F(ResultsDbTest, ProcessDyingMidTransactionKeepsExactlyTheCommittedRows) {
+  const pid_t pid = ::fork();
+  ASSERT_GE(pid, 0);
+  if (pid == 0) {
+    try {
+      auto db = ResultsDb::open(dir());
+      db.set_meta("seed", "1");
+      for (std::uint32_t g = 0; g < 2; ++g) {
+        db.add_generation(0, report(0, g));
+        db.add_generation(0, report(1, g));
+        for (int k = 0; k < 10; ++k) {
+          db.add_reception(0, reception(g + k * 0.01, 0, 1, static_cast<std::uint32_t>(k), 0.5f));
+        }
+        db.commit();
+      }
+      std::ofstream((dir_ / "committed_wal_size").string())
+          << fs::file_size(file() + "-wal") << '\n';
+      // Pending: a generation, an injection, a meta change and enough receptions to overflow the
+      // page cache, so that uncommitted frames really reach the WAL file.
+      db.add_generation(0, report(0, 2));
+      db.add_injection(0, injection(0, 2));
+      db.set_meta("seed", "2");
+      for (int k = 0; k < 60000; ++k) {
+        db.add_reception(0, reception(5.0 + k, 1, 0, static_cast<std::uint32_t>(k % 50), 0.25f));
+      }
+      ::_exit(0); // dies here, with db still open: no destructor, no commit
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "child: %s\n", e.what());
+    }
+    ::_exit(1);
+  }
+  int status = 0;
+  ASSERT_EQ(::waitpid(pid, &status, 0), pid);
+  ASSERT_TRUE(WIFEXITED(status));
+  ASSERT_EQ(WEXITSTATUS(status), 0);
+  // The pending rows did reach the disk (uncommitted WAL frames), so what follows tests that
+  // readers ignore them, not merely that they stayed in the dead process's memory.
+  std::uintmax_t committed_wal = 0;
+  std::ifstream((dir_ / "committed_wal_size").string()) >> committed_wal;
+  ASSERT_GT(committed_wal, 0u);
+  EXPECT_GT(fs::file_size(file() + "-wal"), committed_wal + 100000);
+
+  {
+    Reader rd(file());
+    EXPECT_EQ(rd.query("PRAGMA integrity_check")[0].s(0), "ok");
+    EXPECT_EQ(rd.count("generations"), 4);
+    EXPECT_EQ(rd.count("generations WHERE generation = 2"), 0);
+    EXPECT_EQ(rd.count("evaluations"), 4 * 3);
+    EXPECT_EQ(rd.count("receptions"), 20);
+    EXPECT_EQ(rd.count("receptions WHERE sender = 1"), 0);
+    EXPECT_EQ(rd.count("injections"), 0);
+    EXPECT_EQ(rd.query("SELECT value FROM meta WHERE key = 'seed'")[0].s(0), "1");
+  }
+  // And the run resumes on it.
+  auto db = ResultsDb::open(dir());
+  const std::map<std::uint32_t, std::uint32_t> expected{{0, 1}, {1, 1}};
+  EXPECT_EQ(db.last_generations(0), expected);
+  db.add_generation(0, report(0, 2));
+  db.commit();
+  Reader rd(file());
+  EXPECT_EQ(rd.count("generations"), 5);
+  EXPECT_EQ(rd.query("PRAGMA integrity_check")[0].s(0), "ok");
+}
+
+TEST_F(ResultsDbTest, ReopeningAppendsAndTheDestructorCommits) {
+  {
+    auto db = ResultsDb::open(dir());
+    db.add_generation(0, report(0, 0));
+    db.add_reception(0, reception(1.0, 0, 1, 0, 0.5f));
+    // no commit: the destructor commits
+  }
+  {
+    Reader rd(file());
+    EXPECT_EQ(rd.count("generations"), 1);
+  }
+  {
+    auto db = ResultsDb::open(dir()); // schema exists: kept, not recreated
+    db.add_generation(0, report(0, 1));
+    db.add_reception(0, reception(2.0, 1, 0, 3, 0.75f));
+    db.commit();
+  }
+  Reader rd(file());
+  EXPECT_EQ(rd.count("generations"), 2);
+  EXPECT_EQ(rd.count("evaluations"), 6);
+  EXPECT_EQ(rd.count("receptions"), 2);
+  EXPECT_EQ(rd.query("PRAGMA user_version")[0].i(0), ResultsDb::kSchemaVersion);
+}
+
+TEST_F(ResultsDbTest, MovedDatabaseKeepsWorking) {
+  auto a = ResultsDb::open(dir());
+  a.add_reception(0, reception(1.0, 0, 1, 0, 0.5f));
+  ResultsDb b = std::move(a);
+  b.add_reception(0, reception(2.0, 0, 1, 1, 0.5f));
+  b.commit();
+  Reader rd(file());
+  EXPECT_EQ(rd.count("receptions"), 2);
+}
+
+TEST_F(ResultsDbTest, AFileWhereTheDirectoryShouldBeIsAClearError) {
+  fs::create_directories(dir_);
+  const std::string blocker = (dir_ / "blocker").string();
+  std::ofstream(blocker) << "not a directory";
+  for (const std::string& bad : {blocker, blocker + "/sub"}) {
+    try {
+      (void)ResultsDb::open(bad);
+      ADD_FAILURE() << "no error for " << bad;
+    } catch (const std::runtime_error& e) {
+      EXPECT_NE(std::string(e.what()).find(bad), std::string::npos) << e.what();
+    }
+  }
+}
+
+TEST_F(ResultsDbTest, AFileThatIsNotADatabaseIsAClearError) {
+  fs::create_directories(dir());
+  std::ofstream(file()) << std::string(4096, 'x');
+  try {
+    (void)ResultsDb::open(dir());
+    ADD_FAILURE() << "no error";
+  } catch (const std::runtime_error& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find(file()), std::string::npos) << what;
+    EXPECT_NE(what.find("not a database"), std::string::npos) << what; // SQLite's message
+  }
+}
+
+TEST_F(ResultsDbTest, ADuplicateGenerationThrowsAndLeavesNoPartialRows) {
+  auto db = ResultsDb::open(dir());
+  db.add_generation(0, report(0, 0));
+  auto dup = report(0, 0, 5);
+  EXPECT_THROW(db.add_generation(0, dup), std::runtime_error);
+  db.add_generation(0, report(0, 1)); // the transaction is still usable
+  db.commit();
+  Reader rd(file());
+  EXPECT_EQ(rd.count("generations"), 2);
+  EXPECT_EQ(rd.count("evaluations"), 6);
+}
+
+TEST_F(ResultsDbTest, AReportWhoseGenomesAndOutcomesDisagreeIsRejected) {
+  auto db = ResultsDb::open(dir());
+  auto r = report(0, 0);
+  r.mutable_genomes()->RemoveLast();
+  EXPECT_THROW(db.add_generation(0, r), std::invalid_argument);
+  auto s = report(0, 0);
+  s.mutable_outcomes(2)->set_index(0);
+  EXPECT_THROW(db.add_generation(0, s), std::invalid_argument);
+  db.commit();
+  Reader rd(file());
+  EXPECT_EQ(rd.count("generations"), 0);
+  EXPECT_EQ(rd.count("evaluations"), 0);
+}
+
+void fill_run(ResultsDb& db, std::uint32_t run, std::uint32_t robots, std::uint32_t generations) {
+  for (std::uint32_t robot = 0; robot < robots; ++robot) {
+    for (std::uint32_t g = 0; g < generations + robot; ++g) {
+      db.add_generation(run, report(robot, g));
+      db.add_reception(run, reception(g, robot, (robot + 1) % robots, 1, 0.5f));
+    }
+    db.add_injection(run, injection(robot, 1));
+  }
+}
+
+TEST_F(ResultsDbTest, DeleteRunRemovesOnlyThatRun) {
+  {
+    auto db = ResultsDb::open(dir());
+    fill_run(db, 0, 2, 2);
+    fill_run(db, 1, 3, 2);
+    fill_run(db, 2, 2, 1);
+    db.set_meta("seed", "9");
+    db.commit();
+    db.delete_run(1);
+    db.commit();
+  }
+  Reader rd(file());
+  for (const char* table : {"generations", "evaluations", "receptions", "injections"}) {
+    EXPECT_EQ(rd.count(std::string(table) + " WHERE run = 1"), 0) << table;
+    EXPECT_GT(rd.count(std::string(table) + " WHERE run = 0"), 0) << table;
+    EXPECT_GT(rd.count(std::string(table) + " WHERE run = 2"), 0) << table;
+  }
+  EXPECT_EQ(rd.count("generations WHERE run = 0"), 2 + 3);
+  EXPECT_EQ(rd.count("evaluations WHERE run = 2"), 3 * (1 + 2));
+  EXPECT_EQ(rd.count("receptions WHERE run = 0"), 2 + 3);
+  EXPECT_EQ(rd.count("injections WHERE run = 2"), 2);
+  EXPECT_EQ(rd.count("meta"), 1);
+}
+
+TEST_F(ResultsDbTest, LastGenerationsPerRobotOfARun) {
+  auto db = ResultsDb::open(dir());
+  EXPECT_TRUE(db.last_generations(0).empty());
+  fill_run(db, 0, 3, 4); // robot r has generations 0 .. 3 + r
+  fill_run(db, 1, 1, 9);
+  db.add_generation(0, report(7, 0));
+  const std::map<std::uint32_t, std::uint32_t> run0{{0, 3}, {1, 4}, {2, 5}, {7, 0}};
+  const std::map<std::uint32_t, std::uint32_t> run1{{0, 8}};
+  EXPECT_EQ(db.last_generations(0), run0); // pending rows count
+  db.commit();
+  EXPECT_EQ(db.last_generations(0), run0);
+  EXPECT_EQ(db.last_generations(1), run1);
+  EXPECT_TRUE(db.last_generations(2).empty());
+  db.delete_run(0);
+  EXPECT_TRUE(db.last_generations(0).empty());
+  EXPECT_EQ(db.last_generations(1), run1);
+}
+
+// Every row of one large transaction lands. (How fast is bench_results_db's question.)
+TEST_F(ResultsDbTest, HundredThousandReceptionsInOneCommitAllLand) {
+  auto db = ResultsDb::open(dir());
+  std::mt19937 rng(1);
+  std::uniform_real_distribution<float> gene(-1.0f, 1.0f);
+  constexpr int kRows = 100000;
+  for (int k = 0; k < kRows; ++k) {
+    db.add_reception(0, reception(k * 0.031, static_cast<std::uint32_t>(k % 8),
+                                  static_cast<std::uint32_t>((k + 1) % 8),
+                                  static_cast<std::uint32_t>(k % 50), gene(rng)));
+  }
+  db.commit();
+  Reader rd(file());
+  EXPECT_EQ(rd.count("receptions"), kRows);
+  EXPECT_EQ(rd.count("receptions WHERE receiver = 0 AND sender = 7"), kRows / 8);
+}
+
+// What a generation recorded twice throws, wherever SQLite's error surfaces.
+const auto kFailedUniqueWrite =
+    ::testing::ThrowsMessage<std::runtime_error>(::testing::HasSubstr("UNIQUE constraint failed"));
+
+// Receptions posted with increasing times come back in that order, all of them, once flushed.
+TEST_F(ResultsDbTest, BackgroundWriterAppliesWritesInTheOrderPosted) {
+  auto db = std::make_shared<ResultsDb>(ResultsDb::open(dir()));
+  constexpr int kRows = 5000;
+  DbWriter writer(db);
+  for (int k = 0; k < kRows; ++k) {
+    writer.post([k](ResultsDb& d) {
+      d.add_reception(0, reception(0.001 * k, 0, 1, static_cast<std::uint32_t>(k % 10), 0.5f));
+    });
+    if (k % 1000 == 999) {
+      writer.post([](ResultsDb& d) { d.commit(); });
+    }
+  }
+  writer.flush();
+  Reader rd(file());
+  const auto rows = rd.query("SELECT t, gene_index FROM receptions ORDER BY rowid");
+  ASSERT_EQ(rows.size(), static_cast<std::size_t>(kRows));
+  for (int k = 0; k < kRows; ++k) {
+    ASSERT_EQ(rows[static_cast<std::size_t>(k)].d(0), 0.001 * k) << "row " << k;
+    ASSERT_EQ(rows[static_cast<std::size_t>(k)].i(1), k % 10) << "row " << k;
+  }
+}
+
+// The first write that throws ends the writing: flush() and every later post() rethrow it, and
+// nothing posted after it reaches the file.
+TEST_F(ResultsDbTest, BackgroundWriterStopsAtTheFirstFailureAndRethrowsIt) {
+  auto db = std::make_shared<ResultsDb>(ResultsDb::open(dir()));
+  {
+    DbWriter writer(db);
+    writer.post([](ResultsDb& d) {
+      d.add_generation(0, report(0, 0));
+      d.commit();
+    });
+    writer.post([](ResultsDb& d) { d.add_generation(0, report(0, 0)); }); // a duplicate
+    writer.post([](ResultsDb& d) {
+      d.add_generation(0, report(0, 1));
+      d.commit();
+    });
+    EXPECT_THAT([&] { writer.flush(); }, kFailedUniqueWrite);
+    EXPECT_THROW(writer.post([](ResultsDb& d) { d.commit(); }), std::runtime_error);
+    EXPECT_THROW(writer.flush(), std::runtime_error);
+  }
+  db.reset();
+  Reader rd(file());
+  EXPECT_EQ(rd.count("generations"), 1);
+}
+
+// A write posted with wake reaches the file without a flush: what a killed run keeps depends on
+// it. (Bounded wait: the writer thread needs a moment, but not ten seconds.)
+TEST_F(ResultsDbTest, BackgroundWriterWritesACommitPostedWithWakeWithoutAFlush) {
+  auto db = std::make_shared<ResultsDb>(ResultsDb::open(dir()));
+  DbWriter writer(db);
+  for (int k = 0; k < 10; ++k) {
+    writer.post([k](ResultsDb& d) { d.add_reception(0, reception(0.5 * k, 0, 1, 0, 0.5f)); });
+  }
+  writer.post([](ResultsDb& d) { d.commit(); }, /*wake=*/true);
+  Reader rd(file());
+  std::int64_t rows = 0;
+  for (int tries = 0; tries < 1000 && rows != 10; ++tries) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    rows = rd.count("receptions");
+  }
+  EXPECT_EQ(rows, 10);
+}
+
+// Closing the writer without a flush still writes everything queued, in order.
+TEST_F(ResultsDbTest, BackgroundWriterWritesWhatIsQueuedBeforeItCloses) {
+  auto db = std::make_shared<ResultsDb>(ResultsDb::open(dir()));
+  {
+    DbWriter writer(db);
+    for (std::uint32_t g = 0; g < 20; ++g) {
+      writer.post([g](ResultsDb& d) {
+        d.add_generation(0, report(0, g));
+        d.commit();
+      });
+    }
+  }
+  Reader rd(file());
+  EXPECT_EQ(rd.count("generations"), 20);
+  EXPECT_EQ(rd.count("evaluations"), 60);
+}
+
+// A recorder writing in the background fails as one writing inline would: a write that throws
+// (here a generation reported twice) fails the run, at the latest when the recorder waits for its
+// writes once every robot has finished.
+TEST_F(ResultsDbTest, ARecorderWritingInBackgroundFailsTheRunOnAFailedWrite) {
+  auto db = std::make_shared<ResultsDb>(ResultsDb::open(dir()));
+  runtime::Runtime rt({.clock = runtime::ClockKind::virtual_time, .threads = 2});
+  int reported = 0; // writing inline, the duplicate's handler would fail before reporting it
+  const auto recorder = rt.spawn("recorder", [db, &reported] {
+    return std::make_unique<Recorder>(RecorderConfig{
+        db, 0, 1, [&reported](const proto::GenerationReport&) { ++reported; }, true});
+  });
+  rt.send(recorder, report(0, 0));
+  rt.send(recorder, report(0, 0));
+  rt.send(recorder, proto::EvolutionFinished{});
+  EXPECT_THAT([&] { rt.run_until_quiescent(); }, kFailedUniqueWrite);
+  rt.shutdown();
+  EXPECT_EQ(reported, 2) << "the writes were not in the background";
+  db.reset();
+  Reader rd(file());
+  EXPECT_EQ(rd.count("generations"), 1);
+}
+
+} // namespace
+} // namespace adea::results

@@ -1,0 +1,4 @@
+# world/: the TCP world server against bad peers (a raw socket client), in process.
+adea_add_test(test_world LABELS world unit LIBS adea_world SOURCES world_server_test.cpp)
+# Whole in-process swarms: genes travel, injections, the same database at any thread count.
+adea_add_test(test_swarm LABELS world scenario LIBS adea_world adea_results SOURCES swarm_test.cpp)

@@ -1,0 +1,365 @@
+// The virtual swarm end to end, read back from its SQLite file with plain SQL: no genes without
+// range, injection of the collected genome in place of the worst only when genes arrived, the
+// same database at 1 and 2 threads, the paper's 4-robot scenario, the world keeping bodies apart,
+// and a bad configuration refused by name.
+#include "world/swarm.hpp"
+
+#include <gtest/gtest.h>
+
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <functional>
+#include <iostream>
+#include <map>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "hal/virtual_port.hpp"
+#include "results/results_db.hpp"
+#include "runtime/runtime.hpp"
+#include "sim/config_error.hpp"
+#include "sim/world_physics.hpp"
+#include "tests/results/sqlite_rows.hpp"
+#include "world/world_actor.hpp"
+
+namespace adea::world {
+namespace {
+
+namespace fs = std::filesystem;
+using test_support::SqliteRows;
+
+fs::path temp_dir(const std::string& name) {
+  const auto d =
+      fs::temp_directory_path() / ("adea_swarm_test_" + std::to_string(::getpid()) + "_" + name);
+  fs::remove_all(d);
+  return d;
+}
+
+std::string db_file(const fs::path& dir) {
+  return (dir / results::ResultsDb::kFileName).string();
+}
+
+std::vector<float> parse_genome(const std::string& cell) {
+  std::string text = cell.rfind("t:", 0) == 0 ? cell.substr(2) : cell;
+  std::vector<float> out;
+  std::stringstream ss(text);
+  std::string item;
+  while (std::getline(ss, item, ',')) {
+    out.push_back(std::strtof(item.c_str(), nullptr));
+  }
+  return out;
+}
+
+SwarmOptions options(std::uint32_t robots, std::uint32_t generations, const fs::path& dir) {
+  SwarmOptions o;
+  o.robots = robots;
+  o.generations = generations;
+  o.seed = 11;
+  o.threads = 2;
+  o.out_dir = dir.string();
+  return o;
+}
+
+// Every injection row: its replaced_utility is the lowest inherited utility of that robot's
+// previous generation after selection (elites keep their own, children inherit their parent's,
+// so it is the lowest utility among the top elite_count = 5 of generation g - 1); the injected
+// genome is member replaced_member of generation g; each of its genes is the last value that
+// robot heard at that index, or its own best of generation g - 1 for genes never heard. And an
+// injection happens exactly when genes were received since the previous collection (the end of
+// generation g - 2; before the first instantiation, at the end of generation 0, nothing counts).
+// Returns the number of injections checked.
+std::int64_t check_injections(SqliteRows& db, std::uint32_t robots, std::uint32_t generations) {
+  std::int64_t checked = 0;
+  for (std::uint32_t r = 0; r < robots; ++r) {
+    const std::string R = std::to_string(r);
+    std::map<std::uint32_t, double> t_end;
+    for (const auto& row :
+         db.numbers("SELECT generation, t_end FROM generations WHERE robot = " + R)) {
+      t_end[static_cast<std::uint32_t>(row[0])] = row[1];
+    }
+    if (t_end.size() != generations) {
+      ADD_FAILURE() << "robot " << r << " has " << t_end.size() << " generations";
+      return checked;
+    }
+    const auto receptions = db.numbers(
+        "SELECT t, gene_index, value FROM receptions WHERE receiver = " + R + " ORDER BY rowid");
+    for (std::uint32_t g = 1; g < generations; ++g) {
+      const double from = g >= 2 ? t_end[g - 2] : -1.0; // previous collection
+      const double to = t_end[g - 1];                   // this collection
+      int strictly_inside = 0, inside_or_on_bounds = 0;
+      for (const auto& rec : receptions) {
+        strictly_inside += rec[0] > from && rec[0] < to;
+        inside_or_on_bounds += rec[0] >= from && rec[0] <= to;
+      }
+      const std::string key = " WHERE robot = " + R + " AND generation = " + std::to_string(g);
+      const auto inj = db.rows("SELECT t, genome, replaced_utility, replaced_member FROM "
+                               "injections" +
+                               key);
+      EXPECT_LE(inj.size(), 1u) << "robot " << r << " generation " << g;
+      if (strictly_inside > 0) {
+        EXPECT_EQ(inj.size(), 1u) << "robot " << r << " received " << strictly_inside
+                                  << " genes during generation " << g - 1
+                                  << " but injected nothing";
+      }
+      if (inside_or_on_bounds == 0) {
+        EXPECT_EQ(inj.size(), 0u) << "robot " << r << " injected at generation " << g
+                                  << " without receiving a gene";
+      }
+      if (inj.size() != 1) {
+        continue;
+      }
+      ++checked;
+      const auto injected = parse_genome(inj[0][1]);
+      const double t = std::strtod(inj[0][0].substr(2).c_str(), nullptr);
+      EXPECT_EQ(t, to) << "injected at the end of generation " << g - 1;
+      const double replaced_utility = std::strtod(inj[0][2].substr(2).c_str(), nullptr);
+      const int member = std::atoi(inj[0][3].substr(2).c_str());
+
+      // The lowest utility among the 5 best of generation g - 1.
+      auto prev = db.numbers("SELECT utility FROM evaluations WHERE robot = " + R +
+                             " AND generation = " + std::to_string(g - 1));
+      EXPECT_EQ(prev.size(), 10u);
+      std::vector<double> u;
+      for (const auto& p : prev) {
+        u.push_back(p[0]);
+      }
+      std::sort(u.begin(), u.end(), std::greater<>());
+      EXPECT_EQ(replaced_utility, u.at(4)) << "robot " << r << " generation " << g;
+
+      // Evaluated in generation g as member replaced_member.
+      const auto evaluated = db.rows("SELECT genome FROM evaluations WHERE robot = " + R +
+                                     " AND generation = " + std::to_string(g) +
+                                     " AND member = " + std::to_string(member));
+      EXPECT_EQ(evaluated.size(), 1u);
+      if (evaluated.size() == 1) {
+        EXPECT_EQ(parse_genome(evaluated[0][0]), injected)
+            << "robot " << r << " generation " << g << " member " << member;
+      }
+
+      // Gene by gene: the last heard before the collection, or the robot's own best (the genome
+      // it had just instantiated) where it never heard one. A reception at the very instant of
+      // the collection may fall either side of it.
+      const auto best = db.rows("SELECT best_genome FROM generations WHERE robot = " + R +
+                                " AND generation = " + std::to_string(g - 1));
+      EXPECT_EQ(best.size(), 1u);
+      if (best.size() != 1) {
+        continue;
+      }
+      const auto own = parse_genome(best[0][0]);
+      EXPECT_EQ(injected.size(), 10u);
+      EXPECT_EQ(own.size(), 10u);
+      if (injected.size() != 10 || own.size() != 10) {
+        continue;
+      }
+      for (int i = 0; i < 10; ++i) {
+        std::vector<float> allowed;
+        bool heard_before = false;
+        float last = 0.0f;
+        for (const auto& rec : receptions) {
+          if (static_cast<int>(rec[1]) != i) {
+            continue;
+          }
+          if (rec[0] < to) {
+            heard_before = true;
+            last = static_cast<float>(rec[2]);
+          } else if (rec[0] == to) {
+            allowed.push_back(static_cast<float>(rec[2]));
+          }
+        }
+        allowed.push_back(heard_before ? last : own[i]);
+        EXPECT_NE(std::find(allowed.begin(), allowed.end(), injected[i]), allowed.end())
+            << "robot " << r << " generation " << g << " gene " << i << " is " << injected[i];
+      }
+    }
+  }
+  return checked;
+}
+
+TEST(Swarm, NoGenesOutOfRangeMeansNoReceptionsAndNoInjections) {
+  const auto dir = temp_dir("no_range");
+  auto o = options(2, 5, dir);
+  o.config.mutable_sim()->set_evaluation_steps(300);
+  o.config.mutable_world()->set_ir_range_mm(0.001f);
+  const auto summary = run_swarm(o);
+  EXPECT_EQ(summary.genes_delivered, 0u);
+  {
+    SqliteRows db(db_file(dir));
+    EXPECT_EQ(db.count("generations"), 10); // the run did happen
+    EXPECT_EQ(db.count("evaluations"), 100);
+    EXPECT_EQ(db.count("receptions"), 0);
+    EXPECT_EQ(db.count("injections"), 0);
+    check_injections(db, 2, 5);
+  }
+  fs::remove_all(dir);
+}
+
+TEST(Swarm, InjectionReplacesTheWorstOnlyWhenGenesArrived) {
+  const auto dir = temp_dir("inject");
+  auto o = options(4, 10, dir);
+  o.config.mutable_sim()->set_evaluation_steps(500);
+  run_swarm(o);
+  {
+    SqliteRows db(db_file(dir));
+    EXPECT_GT(db.count("receptions"), 0);
+    EXPECT_EQ(db.count("receptions WHERE sender = receiver"), 0);
+    EXPECT_EQ(db.count("injections WHERE generation = 0"), 0);
+    const auto checked = check_injections(db, 4, 10);
+    EXPECT_GT(checked, 0) << "no injection to check";
+    EXPECT_EQ(checked, db.count("injections"));
+  }
+  fs::remove_all(dir);
+}
+
+TEST(Swarm, SameDatabaseAtOneAndTwoThreads) {
+  const auto d1 = temp_dir("threads1");
+  const auto d2 = temp_dir("threads2");
+  auto o = options(4, 6, d1);
+  o.config.mutable_sim()->set_evaluation_steps(500);
+  o.threads = 1;
+  run_swarm(o);
+  o.threads = 2;
+  o.out_dir = d2.string();
+  run_swarm(o);
+  {
+    SqliteRows a(db_file(d1));
+    SqliteRows b(db_file(d2));
+    EXPECT_GT(a.count("receptions"), 0) << "nothing exchanged: a weak comparison";
+    EXPECT_GT(a.count("injections"), 0) << "nothing injected: a weak comparison";
+    const auto tables = a.rows("SELECT name FROM sqlite_master WHERE type = 'table' ORDER BY name");
+    EXPECT_EQ(tables, b.rows("SELECT name FROM sqlite_master WHERE type = 'table' ORDER BY name"));
+    EXPECT_GE(tables.size(), 5u);
+    for (const auto& t : tables) {
+      const std::string sql = "SELECT * FROM " + t[0].substr(2) + " ORDER BY rowid";
+      const auto ra = a.rows(sql);
+      const auto rb = b.rows(sql);
+      EXPECT_EQ(ra.size(), rb.size()) << t[0];
+      EXPECT_TRUE(ra == rb) << "table " << t[0] << " differs";
+    }
+  }
+  fs::remove_all(d1);
+  fs::remove_all(d2);
+}
+
+// The paper's scenario: 4 robots, 30 generations, every default.
+TEST(Swarm, FourRobotsThirtyGenerationsExchangeAndInject) {
+  const auto dir = temp_dir("scenario");
+  const auto o = options(4, 30, dir);
+  const auto wall0 = std::chrono::steady_clock::now();
+  const auto summary = run_swarm(o);
+  const double wall_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+  std::cout << "[ scenario ] 4 robots x 30 generations: " << wall_s << " s wall, "
+            << summary.evaluations << " evaluations ("
+            << static_cast<double>(summary.evaluations) / wall_s * 3600.0 << " per hour), virtual "
+            << summary.virtual_time_s << " s, genes delivered " << summary.genes_delivered
+            << ", lost " << summary.genes_lost << ", unheard " << summary.genes_unheard << "\n";
+  EXPECT_EQ(summary.evaluations, 4u * 30u * 10u);
+  {
+    SqliteRows db(db_file(dir));
+    for (std::uint32_t r = 0; r < 4; ++r) {
+      const std::string R = std::to_string(r);
+      EXPECT_GT(db.count("receptions WHERE receiver = " + R), 0) << "robot " << r;
+      EXPECT_GT(db.count("receptions WHERE sender = " + R), 0) << "robot " << r;
+      EXPECT_GT(db.count("injections WHERE robot = " + R), 0) << "robot " << r;
+
+      const auto gens = db.numbers("SELECT generation, t_start, t_end, simulated_steps FROM "
+                                   "generations WHERE robot = " +
+                                   R + " ORDER BY generation");
+      ASSERT_EQ(gens.size(), 30u) << "robot " << r;
+      EXPECT_EQ(gens[0][1], 0.0);
+      for (std::size_t g = 0; g < gens.size(); ++g) {
+        EXPECT_EQ(gens[g][0], static_cast<double>(g));
+        // A generation costs its simulated steps at 150 steps per virtual second.
+        EXPECT_NEAR(gens[g][2] - gens[g][1], gens[g][3] / 150.0, 1e-6)
+            << "robot " << r << " generation " << g;
+        EXPECT_LE(gens[g][2] - gens[g][1], 100.000001); // 10 x 1500 steps / 150
+        if (g + 1 < gens.size()) {
+          EXPECT_EQ(gens[g][2], gens[g + 1][1]) << "robot " << r << " generation " << g;
+        }
+      }
+    }
+    // Transmit phases change from generation to generation, so that no pair of robots is deaf
+    // to each other for the whole run (a robot that is sending does not hear).
+    EXPECT_GT(db.count("receptions a WHERE EXISTS (SELECT 1 FROM receptions b WHERE "
+                       "b.sender = a.receiver AND b.receiver = a.sender)"),
+              0)
+        << "genes went one way only between every pair";
+    EXPECT_GT(db.count("generations WHERE t_end - t_start BETWEEN 90 AND 100.001"), 0)
+        << "no converged generation";
+    EXPECT_GT(check_injections(db, 4, 30), 0);
+  }
+  fs::remove_all(dir);
+}
+
+// The world actor, driven through the robots' ports as the swarm drives it: bodies on curves of
+// every radius meet each other and the wall, and after every tick none overlaps another or
+// crosses the wall.
+TEST(World, NeverLetsBodiesOverlap) {
+  constexpr std::uint32_t kRobots = 10;
+  const auto params = sim::make_world_params(proto::WorldConfig{});
+  std::vector<std::shared_ptr<hal::VirtualPort>> ports;
+  for (std::uint32_t i = 0; i < kRobots; ++i) {
+    ports.push_back(std::make_shared<hal::VirtualPort>());
+    proto::MotorCommand c;
+    c.set_left_steps_s(800);
+    c.set_right_steps_s(200 + 60 * static_cast<int>(i)); // 200 .. 740: circles of every size
+    ports[i]->exchange(c);
+  }
+  runtime::Runtime rt({.clock = runtime::ClockKind::virtual_time, .threads = 1});
+  WorldActor* world = nullptr;
+  rt.spawn("world", [&] {
+    auto w = std::make_unique<WorldActor>(WorldActorConfig{params, kRobots, 5, ports});
+    world = w.get();
+    return w;
+  });
+  rt.run_for(std::chrono::milliseconds(20));
+  ASSERT_NE(world, nullptr);
+  const float min_gap = 2 * params.body_radius_mm - 1e-3f;
+  const float max_r = params.arena_radius_mm - params.body_radius_mm + 1e-3f;
+  int near_contacts = 0, at_wall = 0;
+  std::uint64_t last_tick = 0;
+  for (int k = 0; k < 1500; ++k) { // 60 s
+    rt.run_for(std::chrono::milliseconds(40));
+    const auto& ph = world->physics();
+    ASSERT_EQ(ph.tick(), last_tick + 1);
+    last_tick = ph.tick();
+    for (std::uint32_t i = 0; i < kRobots; ++i) {
+      const auto p = ph.pose(i).position_mm;
+      const float r = std::hypot(p.x, p.y);
+      ASSERT_LE(r, max_r) << "robot " << i << " crossed the wall at tick " << k;
+      at_wall += r > max_r - 1.0f;
+      for (std::uint32_t j = i + 1; j < kRobots; ++j) {
+        const auto q = ph.pose(j).position_mm;
+        const float d = std::hypot(p.x - q.x, p.y - q.y);
+        ASSERT_GE(d, min_gap) << "robots " << i << " and " << j << " overlap at tick " << k;
+        near_contacts += d < 2 * params.body_radius_mm + 1.0f;
+      }
+    }
+  }
+  // The test means something only if bodies did press on each other and on the wall.
+  EXPECT_GT(near_contacts, 0);
+  EXPECT_GT(at_wall, 0);
+}
+
+TEST(Swarm, BadConfigIsRefusedByName) {
+  SwarmOptions o;
+  o.robots = 2;
+  o.generations = 1;
+  o.config.mutable_world()->set_ir_loss_probability(2.0f);
+  try {
+    run_swarm(o);
+    FAIL() << "no ConfigError";
+  } catch (const sim::ConfigError& e) {
+    EXPECT_EQ(e.field(), "world.ir_loss_probability");
+    EXPECT_NE(std::string(e.what()).find("world.ir_loss_probability"), std::string::npos);
+  }
+}
+
+} // namespace
+} // namespace adea::world

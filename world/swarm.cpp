@@ -1,0 +1,113 @@
+#include "world/swarm.hpp"
+
+#include <google/protobuf/text_format.h>
+
+#include <chrono>
+
+#include "hal/virtual_port.hpp"
+#include "results/recorder.hpp"
+#include "robot/robot_group.hpp"
+#include "sim/config_error.hpp"
+#include "sim/model.hpp"
+#include "world/world_actor.hpp"
+
+namespace adea::world {
+
+namespace {
+
+void record_meta(results::ResultsDb& db, const SwarmOptions& o) {
+  std::string config_text;
+  google::protobuf::TextFormat::PrintToString(o.config, &config_text);
+  // Only what determines the results: no thread count, no wall time, so that the same
+  // (config, seed) gives the same database at any --threads.
+  db.set_meta("config", config_text);
+  db.set_meta("seed", std::to_string(o.seed));
+  db.set_meta("robots", std::to_string(o.robots));
+  db.set_meta("generations", std::to_string(o.generations));
+  db.set_meta("clock", o.clock == runtime::ClockKind::virtual_time ? "virtual" : "real");
+  db.commit();
+}
+
+} // namespace
+
+SwarmSummary run_swarm(const SwarmOptions& o) {
+  if (o.robots < 1) {
+    throw sim::ConfigError("--robots", "must be at least 1");
+  }
+  const auto model = std::make_shared<const sim::Model>(sim::make_model(o.config.sim()));
+  const sim::GaParams ga = sim::make_ga_params(o.config.ga());
+  const sim::WorldParams world = sim::make_world_params(o.config.world(), model->sensor_table);
+
+  std::shared_ptr<results::ResultsDb> db;
+  if (!o.out_dir.empty()) {
+    db = std::make_shared<results::ResultsDb>(results::ResultsDb::open(o.out_dir));
+    record_meta(*db, o);
+  }
+
+  runtime::RuntimeOptions ro;
+  ro.clock = o.clock;
+  ro.threads = o.threads;
+  runtime::Runtime rt(ro);
+  const bool virtual_clock = o.clock == runtime::ClockKind::virtual_time;
+
+  SwarmSummary summary;
+  const auto recorder = rt.spawn("recorder", [&] {
+    return std::make_unique<results::Recorder>(results::RecorderConfig{
+        db, o.run, o.robots,
+        [&](const proto::GenerationReport& r) {
+          ++summary.generations;
+          summary.evaluations += static_cast<std::uint64_t>(r.outcomes_size());
+          summary.simulated_steps += r.simulated_steps();
+          if (o.on_generation) {
+            o.on_generation(r);
+          }
+        },
+        // With a second thread, SQLite works beside the event loop (DbWriter).
+        /*write_in_background=*/rt.threads() > 1});
+  });
+
+  std::vector<std::shared_ptr<hal::VirtualPort>> ports;
+  for (std::uint32_t i = 0; i < o.robots; ++i) {
+    ports.push_back(std::make_shared<hal::VirtualPort>());
+  }
+  WorldActor* world_actor = nullptr;
+  rt.spawn("world", [&] {
+    auto w = std::make_unique<WorldActor>(WorldActorConfig{world, o.robots, o.seed, ports});
+    world_actor = w.get();
+    return w;
+  });
+
+  std::vector<runtime::ActorRef> gas;
+  for (std::uint32_t i = 0; i < o.robots; ++i) {
+    robot::RobotGroupConfig rc;
+    rc.robot = i;
+    rc.seed = o.seed;
+    rc.model = model;
+    rc.ga = ga;
+    rc.generations = o.generations;
+    rc.pace_by_cost = virtual_clock; // under the real clock the GA runs as fast as the host allows
+    rc.jobs_per_generation = o.jobs_per_generation;
+    rc.bus = std::make_shared<hal::VirtualSpiBus>(ports[i]);
+    rc.link = std::make_shared<hal::VirtualIrLink>(ports[i],
+                                                   [&rt] { return runtime::to_seconds(rt.now()); });
+    rc.max_wheel_speed_steps_s = world.max_wheel_speed_steps_s;
+    rc.tick = runtime::from_seconds(world.tick_s);
+    rc.gene_period = runtime::from_seconds(world.ir_gene_period_s);
+    rc.recorder = recorder;
+    gas.push_back(robot::spawn_robot_group(rt, rc).ga);
+  }
+  for (const auto& g : gas) {
+    rt.send(g, proto::StartEvolution{});
+  }
+  rt.run_until_quiescent();
+  summary.virtual_time_s = runtime::to_seconds(rt.now());
+  if (world_actor != nullptr) { // the run has stopped: nothing else touches the world now
+    summary.genes_delivered = world_actor->medium().delivered();
+    summary.genes_lost = world_actor->medium().lost();
+    summary.genes_unheard = world_actor->medium().deaf();
+  }
+  rt.shutdown();
+  return summary;
+}
+
+} // namespace adea::world

@@ -1,0 +1,41 @@
+#pragma once
+// The virtual swarm (`adea swarm`): N robots, each an actor group (GA, SimPool, SPI driver, IR
+// transceiver) bound through hal's virtual backends to one World actor, plus the recorder, in one
+// runtime. Under the virtual clock each robot's generation costs its simulated steps / sim_rate
+// virtual seconds while the world ticks on, and the run is a pure function of (config, seed).
+#include <functional>
+#include <string>
+
+#include "adea/config.pb.h"
+#include "adea/evolution.pb.h"
+#include "runtime/runtime.hpp"
+
+namespace adea::world {
+
+struct SwarmOptions {
+  proto::Config config;
+  std::uint32_t robots = 4;
+  std::uint32_t generations = 30;
+  std::uint64_t seed = 1;
+  unsigned threads = 0;
+  // Each robot's SimPoolConfig. No evaluation depends on it, but the order of events falling on
+  // the same nanosecond can (sim_pool.hpp): keep it the same at every --threads.
+  int jobs_per_generation = 1;
+  runtime::ClockKind clock = runtime::ClockKind::virtual_time;
+  std::string out_dir;   // empty: record nothing
+  std::uint32_t run = 0; // the `run` key of every row
+  std::function<void(const proto::GenerationReport&)> on_generation;
+};
+
+struct SwarmSummary {
+  std::uint64_t generations = 0; // reported, over all robots
+  std::uint64_t evaluations = 0;
+  std::uint64_t simulated_steps = 0;
+  double virtual_time_s = 0.0; // the run's end on its clock
+  std::uint64_t genes_delivered = 0, genes_lost = 0, genes_unheard = 0;
+};
+
+// Throws sim::ConfigError for a bad configuration, std::runtime_error for an unusable out_dir.
+SwarmSummary run_swarm(const SwarmOptions& options);
+
+} // namespace adea::world

@@ -1,0 +1,42 @@
+#pragma once
+// The virtual world (virtual runs only): owns the N bodies in the arena and, every tick, drives
+// them with the wheel speeds their robots last sent, publishes each robot's sensor frame, and
+// carries infra-red gene packets between robots (the IR medium). The robots reach it only
+// through their hal::VirtualPort, so they cannot tell it from a real e-puck.
+//
+// The IR medium's rules are sim::IrMedium's (sim/ir_medium.hpp).
+#include <memory>
+#include <vector>
+
+#include "runtime/actor.hpp"
+#include "sim/ir_medium.hpp"
+#include "sim/world_physics.hpp"
+#include "world/world_tick.hpp"
+
+namespace adea::world {
+
+struct WorldActorConfig {
+  sim::WorldParams params;
+  std::uint32_t robots = 0;
+  std::uint64_t seed = 1;
+  Ports ports; // one per robot
+};
+
+class WorldActor : public runtime::Actor {
+public:
+  explicit WorldActor(WorldActorConfig config);
+  void started(runtime::Context& ctx) override;
+  const sim::WorldPhysics& physics() const { return physics_; }
+  const sim::IrMedium& medium() const { return medium_; }
+
+private:
+  void tick(runtime::Context& ctx);
+
+  WorldActorConfig config_;
+  sim::WorldPhysics physics_;
+  sim::IrMedium medium_;
+  IrCarrier carrier_;
+  std::vector<sim::WheelSpeeds> commands_;
+};
+
+} // namespace adea::world

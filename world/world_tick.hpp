@@ -1,0 +1,38 @@
+#pragma once
+// The steps of a world tick that the in-process world actor and the TCP world server share: the
+// bodies (sim::WorldPhysics) and the IR medium (sim::IrMedium) on one side, the robots' ports
+// (hal::VirtualPort) on the other.
+#include <cstdint>
+#include <memory>
+#include <vector>
+
+#include "adea/hal.pb.h"
+#include "hal/virtual_port.hpp"
+#include "sim/ir_medium.hpp"
+#include "sim/world_physics.hpp"
+
+namespace adea::world {
+
+using Ports = std::vector<std::shared_ptr<hal::VirtualPort>>;
+
+// The wheel speeds each robot last sent through its port, into `commands` (one per port).
+void read_commands(const Ports& ports, std::vector<sim::WheelSpeeds>& commands);
+
+// Robot `robot`'s sensor frame at the world's current tick.
+proto::SensorFrame sense_frame(const sim::WorldPhysics& world, std::uint32_t robot);
+
+// Carries gene packets between the ports and the medium, with buffers reused across ticks.
+class IrCarrier {
+public:
+  // Puts on the air what every robot has transmitted through its port since the last call.
+  void collect(const Ports& ports, sim::IrMedium& medium);
+  // Hands every packet heard by `now_s` to its receiver's port.
+  void deliver(double now_s, const sim::WorldPhysics& world, sim::IrMedium& medium,
+               const Ports& ports);
+
+private:
+  std::vector<hal::TimedPacket> sent_;
+  std::vector<sim::IrDelivery> heard_;
+};
+
+} // namespace adea::world
