@@ -12,6 +12,8 @@ endif()
 option(ADEA_TESTS "Build the tests" ON)
 option(ADEA_NATIVE "Build for the host's instruction set (-march=native)" ON)
 set(ADEA_SANITIZE "" CACHE STRING "Sanitizer build: '', 'address' (ASan+UBSan) or 'thread' (TSan)")
+# The libFuzzer targets of fuzz/ and only the libraries they need (clang; the `fuzz` preset).
+option(ADEA_FUZZ "Build the libFuzzer targets only (ASan + UBSan, clang)" OFF)
 
 # Every executable in build/bin, whatever folder defines it.
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
@@ -40,13 +42,29 @@ elseif(ADEA_SANITIZE)
   message(FATAL_ERROR "ADEA_SANITIZE must be '', 'address' or 'thread', not '${ADEA_SANITIZE}'")
 endif()
 
+if(ADEA_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang" OR ADEA_SANITIZE)
+    message(FATAL_ERROR "ADEA_FUZZ needs clang (libFuzzer) and no ADEA_SANITIZE: use the fuzz preset")
+  endif()
+  # Coverage instrumentation for libFuzzer everywhere; each target links libFuzzer's main itself
+  # (fuzz/CMakeLists.txt). Every sanitizer report aborts, so that the fuzzer counts it a crash.
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=all
+                      -fno-omit-frame-pointer -g)
+  add_link_options(-fsanitize=address,undefined)
+  # Our code is held to -Werror by GCC, the compiler of every other build; clang warns of other
+  # things, which must not fail the fuzz build of code that GCC passes. fuzz/ keeps -Werror.
+  set(ADEA_WARNINGS -Wall -Wextra -Wpedantic)
+endif()
+
 find_package(Threads REQUIRED)
 find_package(Protobuf REQUIRED)
 find_package(Boost 1.74 REQUIRED COMPONENTS fiber context)
 find_package(Eigen3 REQUIRED NO_MODULE)
 find_package(SQLite3 REQUIRED)
-find_package(GTest REQUIRED)
-find_package(benchmark REQUIRED)
+if(NOT ADEA_FUZZ)
+  find_package(GTest REQUIRED)
+  find_package(benchmark REQUIRED)
+endif()
 
 # adea_add_library(name SOURCES...): a library of ours, warnings as errors, included from the root.
 function(adea_add_library name)
@@ -60,13 +78,19 @@ function(adea_add_executable name)
   target_compile_options(${name} PRIVATE ${ADEA_WARNINGS})
 endfunction()
 
+add_subdirectory(proto)
+add_subdirectory(sim)
+add_subdirectory(hal)
+if(ADEA_FUZZ)
+  add_subdirectory(apps) # its libraries that decode input only, see there
+  add_subdirectory(fuzz)
+  return()
+endif()
+
 enable_testing()
 include(GoogleTest)
 
-add_subdirectory(proto)
-add_subdirectory(sim)
 add_subdirectory(runtime)
-add_subdirectory(hal)
 add_subdirectory(actors)
 add_subdirectory(apps)
 if(ADEA_TESTS)

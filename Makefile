@@ -1,6 +1,6 @@
 # ADEA: the two commands a newcomer needs are `make run` and `make test`.
 # Both install what is missing (scripts/install-deps.sh), configure and build into build/.
-.PHONY: all deps build run test asan tsan bench format clean
+.PHONY: all deps build run test asan tsan fuzz bench format clean
 
 all: build
 
@@ -36,12 +36,21 @@ tsan: deps
 	cmake --build --preset tsan --target test_runtime
 	ctest --preset tsan
 
+# The libFuzzer targets of fuzz/ (clang, ASan + UBSan, in build-fuzz/), each run FUZZ_SECONDS
+# against its corpus fuzz/corpus/<target>/, two at a time; new coverage is merged into the corpus.
+# Fails on any crash, leak, timeout or sanitizer report (fuzz/run.sh says how to reproduce it).
+FUZZ_SECONDS ?= 30
+fuzz: deps
+	cmake --preset fuzz
+	cmake --build --preset fuzz
+	./fuzz/run.sh $(FUZZ_SECONDS)
+
 bench: build
 	./build/bin/bench_sim
 	./build/bin/bench_runtime
 
 format:
-	find apps actors bench hal runtime sim tests -name '*.cpp' -o -name '*.hpp' | xargs clang-format -i
+	find apps actors bench fuzz hal runtime sim tests -name '*.cpp' -o -name '*.hpp' | xargs clang-format -i
 
 clean:
-	rm -rf build build-asan build-tsan
+	rm -rf build build-asan build-tsan build-fuzz

@@ -7,13 +7,20 @@ adea_add_library(adea_cli
   cli/options.cpp)
 target_link_libraries(adea_cli PUBLIC adea_proto adea_sim)
 
-# adea experiment / export: the experiment file, its parallel resumable runner, CSV export.
+# The experiment file and its plan: text in, runs out, no actors (so the fuzz build has it too).
+adea_add_library(adea_experiment_plan experiment/experiment_plan.cpp)
+target_link_libraries(adea_experiment_plan PUBLIC adea_cli adea_sim adea_proto)
+if(ADEA_FUZZ)
+  return() # the fuzz targets need only the decoders above
+endif()
+
+# adea experiment / export: its parallel resumable runner, CSV export.
 adea_add_library(adea_experiment
   experiment/csv_export.cpp
-  experiment/experiment_plan.cpp
   experiment/experiment_runner.cpp
   experiment/progress_bar.cpp)
-target_link_libraries(adea_experiment PUBLIC adea_cli adea_actors adea_proto SQLite::SQLite3)
+target_link_libraries(adea_experiment PUBLIC adea_experiment_plan adea_cli adea_actors adea_proto
+                                             SQLite::SQLite3)
 
 adea_add_executable(adea
   adea/main.cpp

@@ -13,6 +13,9 @@ packages=(
   libsqlite3-dev sqlite3
   python3 python3-matplotlib
   clang-format
+  # make fuzz: clang with libFuzzer and the sanitizer runtimes; llvm-14 for llvm-symbolizer,
+  # which names the functions and lines of a sanitizer's stack trace
+  clang libclang-rt-14-dev llvm-14
 )
 
 missing=()
