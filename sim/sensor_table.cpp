@@ -39,6 +39,13 @@ SensorTable::SensorTable(std::vector<SensorTablePoint> points, float full_scale_
   for (std::size_t i = 0; i + 1 < points_.size(); ++i) {
     raw_slope_[i] = (points_[i + 1].raw - points_[i].raw) /
                     (points_[i + 1].distance_mm - points_[i].distance_mm);
+    // Distances a few denormals apart overflow the slope, and raw_at() would read -inf or NaN.
+    if (!std::isfinite(raw_slope_[i])) {
+      throw ConfigError(field + "[" + std::to_string(i + 1) + "].distance_mm",
+                        "is too close to the previous distance for the reading to go from " +
+                            format_number(points_[i].raw) + " to " +
+                            format_number(points_[i + 1].raw) + " between them");
+    }
   }
 }
 

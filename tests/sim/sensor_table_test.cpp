@@ -135,6 +135,23 @@ TEST(SensorTable, RejectsBadPoints) {
   EXPECT_NO_THROW(SensorTable(P{{0, 5000, 0}, {10, 50, 0}}, 8191));
 }
 
+// Found by fuzz_sensor_table: two distances a few denormals apart make the reading's slope
+// between them overflow to infinity, and raw_at() then read -inf or NaN inside the table.
+TEST(SensorTable, RejectsPointsTooCloseForAFiniteSlope) {
+  using P = std::vector<SensorTablePoint>;
+  const float tiny = 2.1e-44f; // > 0, so the distances do increase
+  expect_config_error(
+      [tiny] {
+        SensorTable(P{{0, 4095, 0}, {tiny, 0.002f, 0}, {70, 0, 0}}, 4095);
+      },
+      "sensor_table[1].distance_mm", "too close");
+  const auto points = parse_sensor_table_csv("0,4095\n2.1e-44,0.002\n70,0\n", "t.csv");
+  expect_config_error([&] { SensorTable(points, 4095); }, "sensor_table[1].distance_mm");
+  // Equal raws have slope 0 however close the distances: accepted, and read as that raw.
+  const SensorTable flat(P{{0, 100, 0}, {tiny, 100, 0}, {70, 0, 0}}, 4095);
+  EXPECT_EQ(flat.raw_at(tiny / 2), 100.0f);
+}
+
 TEST(SensorTableCsv, ParsesAGoodFileWithHeaderCommentsAndTwoOrThreeColumns) {
   const std::string text = "# captured on robot 3\n"
                            "distance_mm,raw,noise\n"
