@@ -17,6 +17,10 @@ namespace {
 constexpr std::uint32_t kMaxGroupSize = 1000;
 constexpr std::uint32_t kMaxRunsPerPoint = 100000;
 constexpr std::uint32_t kMaxGenerations = 1000000;
+// And the plan's own size, which a short file could otherwise make grow to gigabytes (each point
+// holds its configuration, each run a row): far past any experiment that could be run.
+constexpr std::uint64_t kMaxPoints = 10000;
+constexpr std::uint64_t kMaxRuns = 1000000;
 
 void check_counts(const proto::Experiment& e) {
   if (e.group_sizes_size() == 0) {
@@ -36,6 +40,27 @@ void check_counts(const proto::Experiment& e) {
   if (e.generations() < 1 || e.generations() > kMaxGenerations) {
     throw sim::ConfigError("generations", "must lie in [1, " + std::to_string(kMaxGenerations) +
                                               "], got " + std::to_string(e.generations()));
+  }
+  // Checked before any point is made: one per sweep value (or the base) and group size.
+  std::uint64_t variants = e.sweep_size() == 0 ? 1 : 0;
+  for (const auto& sweep : e.sweep()) {
+    variants += static_cast<std::uint64_t>(sweep.values_size());
+  }
+  const std::uint64_t points = variants * static_cast<std::uint64_t>(e.group_sizes_size());
+  if (points > kMaxPoints) {
+    throw sim::ConfigError("group_sizes", std::to_string(e.group_sizes_size()) + " group sizes x " +
+                                              std::to_string(variants) +
+                                              " configurations (one per sweep value, or the "
+                                              "base) make " +
+                                              std::to_string(points) + " points, more than " +
+                                              std::to_string(kMaxPoints));
+  }
+  const std::uint64_t runs = points * e.runs_per_point();
+  if (runs > kMaxRuns) {
+    throw sim::ConfigError("runs_per_point", std::to_string(e.runs_per_point()) + " runs at " +
+                                                 std::to_string(points) + " points make " +
+                                                 std::to_string(runs) + " runs, more than " +
+                                                 std::to_string(kMaxRuns));
   }
 }
 
@@ -121,11 +146,7 @@ Plan plan_experiment(const std::string& text, const std::string& source) {
       plan.points.push_back(std::move(p));
     }
   }
-  const std::uint64_t total = static_cast<std::uint64_t>(plan.points.size()) * e.runs_per_point();
-  if (total > 0xffffffffULL) {
-    throw sim::ConfigError("runs_per_point", "makes " + std::to_string(total) +
-                                                 " runs, more than a run number holds");
-  }
+  // check_counts() bounded the runs far below what a run number holds.
   for (const auto& p : plan.points) {
     for (std::uint32_t r = 0; r < e.runs_per_point(); ++r) {
       plan.runs.push_back(

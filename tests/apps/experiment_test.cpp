@@ -189,6 +189,32 @@ TEST(ExperimentPlan, BadInputNamesTheField) {
   expect_config_error("base { ga { mutation_rate: 7 } } group_sizes: [2]", "mutation_rate");
 }
 
+// A 3 KB file of 1500 group sizes at 100000 runs per point made fuzz_experiment run out of
+// memory: it planned 1.5e8 runs before anything bounded them. The plan's size is bounded first.
+TEST(ExperimentPlan, APlanTooLargeToRunIsRefusedBeforeItIsMade) {
+  const auto sizes = [](int n) {
+    std::string list = "group_sizes: [1";
+    for (int i = 1; i < n; ++i) {
+      list += ", 1";
+    }
+    return list + "]\n";
+  };
+  // 11 points x 100000 runs: 1.1 million runs, over the million.
+  expect_config_error(sizes(11) + "runs_per_point: 100000", "1100000 runs");
+  // 100 group sizes x 101 sweep values: 10100 points, over the 10000.
+  std::string values = "\"0.1\"";
+  for (int i = 1; i < 101; ++i) {
+    values += ", \"0.1\"";
+  }
+  expect_config_error(sizes(100) + "runs_per_point: 1 sweep { field: \"ga.mutation_rate\" " +
+                          "values: [" + values + "] }",
+                      "10100 points");
+  // At the bounds themselves: planned.
+  EXPECT_EQ(
+      adea::experiment::plan_experiment(sizes(10) + "runs_per_point: 100000", "t").runs.size(),
+      1000000u);
+}
+
 TEST_F(ExperimentTest, BadFilesExitWithStatus2) {
   const auto unknown =
       adea("experiment " + write("u.textproto", kSmall + "colour: 3") + " --out " + out("u"));
