@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # What `make fuzz` runs once the targets are built: each libFuzzer target for SECONDS against its
-# corpus (fuzz/corpus/<target>/), two at a time (JOBS), then the inputs that reached new coverage
+# corpus (fuzz/corpus/<target>/), two at a time (JOBS), then the inputs that reached new edges
 # merged back into the corpus (libFuzzer's -merge=1 keeps only those). Fails if any target
 # crashed, leaked, timed out, ran out of memory or tripped a sanitizer; its input is then in
 # build-fuzz/fuzz-artifacts/<target>/, to reproduce with build-fuzz/bin/<target> FILE.
@@ -49,7 +49,9 @@ run_one() {
   fi
   local before after
   before=$(find "fuzz/corpus/$t" -type f | wc -l)
-  if ! "$bin/$t" -merge=1 -max_len="$(max_len "$t")" "fuzz/corpus/$t" "$new" >"$work/$t/merge.log" 2>&1; then
+  # Edges only (no hit counts): the corpus in the repository stays a few KB per target.
+  if ! "$bin/$t" -merge=1 -use_counters=0 -max_len="$(max_len "$t")" "fuzz/corpus/$t" "$new" \
+    >"$work/$t/merge.log" 2>&1; then
     echo "FAIL $t: merging into fuzz/corpus/$t: see $work/$t/merge.log"
     return 1
   fi
