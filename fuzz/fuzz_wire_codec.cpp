@@ -11,6 +11,7 @@
 // reached here without a refactoring. What they hand a message to can: the world's handling of a
 // connected robot's motor command and IR packet is its body's hal::VirtualPort, driven below as
 // handle() and the world's tick drive it.
+#include <algorithm>
 #include <cstddef>
 #include <cstdint>
 #include <string>
@@ -97,6 +98,7 @@ void drive_port(const std::vector<std::string>& messages) {
   adea::hal::VirtualPort port;
   std::vector<adea::hal::TimedPacket> sent;
   double now_s = 0.0;
+  std::size_t genes = 0;
   for (const auto& bytes : messages) {
     adea::proto::RobotToWorld m;
     m.ParseFromString(bytes);
@@ -107,10 +109,12 @@ void drive_port(const std::vector<std::string>& messages) {
               "the port holds the last motor command");
     } else if (m.has_ir_send()) {
       port.transmit(now_s, m.ir_send());
+      ++genes;
     }
     now_s += 0.04;
   }
   port.take_transmitted(sent);
+  require(sent.size() == genes, "every gene sent reaches the medium");
 }
 
 } // namespace
