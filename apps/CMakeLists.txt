@@ -7,13 +7,19 @@ adea_add_library(adea_cli
   cli/options.cpp)
 target_link_libraries(adea_cli PUBLIC adea_proto adea_sim)
 
-# adea experiment: the experiment file and its parallel resumable runner.
+# The experiment file and its plan: text in, runs out, no actors (so the fuzz build has it too).
+adea_add_library(adea_experiment_plan experiment/experiment_plan.cpp)
+target_link_libraries(adea_experiment_plan PUBLIC adea_cli adea_sim adea_proto)
+if(ADEA_FUZZ)
+  return() # the fuzz targets need only the decoders above
+endif()
+
+# adea experiment: its parallel resumable runner.
 adea_add_library(adea_experiment
-  experiment/experiment_plan.cpp
   experiment/experiment_runner.cpp
   experiment/progress_bar.cpp)
-target_link_libraries(adea_experiment PUBLIC adea_cli adea_world adea_results adea_proto
-                                              SQLite::SQLite3)
+target_link_libraries(adea_experiment PUBLIC adea_experiment_plan adea_cli adea_world adea_results
+                                             adea_proto SQLite::SQLite3)
 
 adea_add_executable(adea
   adea/main.cpp
