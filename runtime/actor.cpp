@@ -1,9 +1,13 @@
 #include "runtime/actor.hpp"
 
-#include "runtime/actor_cell.hpp"
-#include "runtime/runtime.hpp"
+#include "runtime/detail/actor_cell.hpp"
+#include "runtime/detail/core.hpp"
 
 namespace adea::runtime {
+
+using detail::ActorCell;
+using detail::Envelope;
+using detail::EnvelopeKind;
 
 ActorId ActorRef::id() const {
   return cell_ ? cell_->id() : 0;
@@ -33,7 +37,7 @@ Actor::Handler* Actor::find_handler(const google::protobuf::Descriptor* type) {
 }
 
 Time Context::now() const {
-  return cell_.runtime().now();
+  return cell_.core().now();
 }
 
 ActorRef Context::self() const {
@@ -45,12 +49,12 @@ ActorRef Context::sender() const {
 }
 
 Runtime& Context::runtime() const {
-  return cell_.runtime();
+  return cell_.core().runtime();
 }
 
 void Context::send(const ActorRef& to, MessagePtr body) {
-  cell_.runtime().post(to.cell().get(),
-                       Envelope{EnvelopeKind::user, 0, &cell_, std::move(body), {}, {}});
+  cell_.core().post(to.cell().get(),
+                    Envelope{EnvelopeKind::user, 0, &cell_, std::move(body), {}, {}});
 }
 
 void Context::request_erased(const ActorRef& to, MessagePtr question, Duration timeout,
@@ -62,8 +66,8 @@ void Context::request_erased(const ActorRef& to, MessagePtr question, Duration t
     }
   });
   cell_.requests_.emplace(id, ActorCell::OpenRequest{std::move(fn), timer});
-  cell_.runtime().post(to.cell().get(),
-                       Envelope{EnvelopeKind::request, id, &cell_, std::move(question), {}, {}});
+  cell_.core().post(to.cell().get(),
+                    Envelope{EnvelopeKind::request, id, &cell_, std::move(question), {}, {}});
 }
 
 void Context::reply(MessagePtr body) {
@@ -72,9 +76,8 @@ void Context::reply(MessagePtr body) {
                            "' replied to a message that is not a "
                            "request from an actor");
   }
-  cell_.runtime().post(
-      current_->from,
-      Envelope{EnvelopeKind::reply, current_->tag, &cell_, std::move(body), {}, {}});
+  cell_.core().post(current_->from,
+                    Envelope{EnvelopeKind::reply, current_->tag, &cell_, std::move(body), {}, {}});
 }
 
 TimerId Context::after(Duration delay, std::function<void(Context&)> fire) {
@@ -93,11 +96,11 @@ void Context::cancel(TimerId timer) {
 }
 
 void Context::submit(Job job) {
-  cell_.runtime().submit_job(cell_.shared_from_this(), std::move(job));
+  cell_.core().submit_job(cell_.shared_from_this(), std::move(job));
 }
 
 ActorRef Context::spawn(std::string name, Factory factory, SpawnOptions options) {
-  return cell_.runtime().spawn_cell(std::move(name), std::move(factory), options, &cell_);
+  return cell_.core().spawn(std::move(name), std::move(factory), options, &cell_);
 }
 
 void Context::stop() {

@@ -8,19 +8,29 @@
 #include "runtime/time.hpp"
 #include "runtime/trace.hpp"
 
+#include <cstdint>
+#include <exception>
 #include <functional>
 #include <memory>
 #include <stdexcept>
+#include <string>
 #include <string_view>
 #include <utility>
 #include <vector>
 
 namespace adea::runtime {
 
+namespace detail {
+class ActorCell;
+struct Envelope;
+} // namespace detail
+
 class Actor;
 class Context;
 class Runtime;
 using Factory = std::function<std::unique_ptr<Actor>()>;
+// The runtime's side of an actor, opaque here.
+using CellPtr = std::shared_ptr<detail::ActorCell>;
 
 // A handle to an actor; cheap to copy, valid after the actor stopped (sends become dead letters).
 class ActorRef {
@@ -85,7 +95,7 @@ protected:
   }
 
 private:
-  friend class ActorCell;
+  friend class detail::ActorCell;
   using Handler = std::function<void(Message&, Context&)>;
   void add_handler(const google::protobuf::Descriptor* type, Handler handler);
   Handler* find_handler(const google::protobuf::Descriptor* type);
@@ -99,7 +109,7 @@ using TimerId = std::uint64_t;
 // What a handler may do. Valid only on the actor's own fiber, during a handler or started().
 class Context {
 public:
-  explicit Context(ActorCell& cell) : cell_(cell) {}
+  explicit Context(detail::ActorCell& cell) : cell_(cell) {}
 
   Time now() const;
   ActorRef self() const;
@@ -161,12 +171,12 @@ public:
   void stop();
 
 private:
-  friend class ActorCell;
+  friend class detail::ActorCell;
   using AnswerFn = std::function<void(MessagePtr, Context&)>;
   void request_erased(const ActorRef& to, MessagePtr question, Duration timeout, AnswerFn fn);
 
-  ActorCell& cell_;
-  const Envelope* current_ = nullptr;
+  detail::ActorCell& cell_;
+  const detail::Envelope* current_ = nullptr;
 };
 
 } // namespace adea::runtime

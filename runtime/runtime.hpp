@@ -6,22 +6,16 @@
 // for one, so `threads` is the number of threads at work. Real clock: actor fibers run on
 // `threads` threads, timers on an Asio thread, jobs on `threads` worker threads.
 #include "runtime/actor.hpp"
-#include "runtime/clock.hpp"
-#include "runtime/fiber_host.hpp"
 #include "runtime/stats.hpp"
-#include "runtime/virtual_clock.hpp"
-#include "runtime/worker_pool.hpp"
 
-#include <atomic>
-#include <exception>
-#include <map>
 #include <memory>
-#include <mutex>
 #include <string>
-#include <thread>
-#include <vector>
 
 namespace adea::runtime {
+
+namespace detail {
+class Core;
+} // namespace detail
 
 enum class ClockKind { virtual_time, real_time };
 
@@ -58,9 +52,9 @@ public:
     send(to, box(std::move(message)));
   }
 
-  Time now() const { return clock_->now(); }
-  bool is_virtual() const { return vclock_ != nullptr; }
-  unsigned threads() const { return threads_; }
+  Time now() const;
+  bool is_virtual() const;
+  unsigned threads() const;
 
   // Runs until nothing is pending, the clock reaches `until`, or request_stop(). Rethrows a
   // failure escalated to the runtime. Virtual clock: the calling thread runs the actors.
@@ -78,63 +72,7 @@ public:
   ActorStats stats(const ActorRef& actor) const;
 
 private:
-  friend class ActorCell;
-  friend class Context;
-
-  ActorRef spawn_cell(std::string name, Factory factory, SpawnOptions options, ActorCell* parent);
-  // Queues an envelope for `to` with the accounting and tracing every delivery needs. Returns
-  // false for a dead letter.
-  // Queues `e` (sent by e.from, null from outside) in `to`'s mailbox. False if it is closed.
-  bool post(ActorCell* to, Envelope&& e);
-  TraceEvent trace_event(const ActorCell& to, const Envelope& e) const;
-  void message_done(std::int64_t n = 1) {
-    if (n != 0) {
-      busy_.fetch_sub(n, std::memory_order_acq_rel);
-    }
-  }
-  void note_progress() {
-    if (vclock_) {
-      ++progress_;
-    }
-  }
-  void dropped(ActorCell& cell, std::deque<Envelope>&& envelopes, std::string_view reason);
-  void submit_job(const CellPtr& cell, Job job);
-  Directive root_decides(const ChildFailure& failure);
-  void trace_receive(const ActorCell& to, const Envelope& e) const;
-
-  RunResult run_virtual(Time until);
-  RunResult run_real(Time until);
-  void settle(); // virtual: let actor fibers run until all are idle
-  void check_fatal();
-
-  const RuntimeOptions options_;
-  const unsigned threads_;
-  VirtualClock* vclock_ = nullptr; // set when the clock is virtual
-  std::unique_ptr<Clock> clock_;
-  std::unique_ptr<FiberHost> host_;
-  std::unique_ptr<WorkerPool> jobs_;
-
-  // Envelopes queued or being handled; with timers and jobs, what "quiescent" waits for.
-  std::atomic<std::int64_t> busy_{0};
-  std::atomic<std::int64_t> jobs_running_{0};
-  std::atomic<std::uint64_t> activity_{0}; // real only: posts, for the quiescence check
-  std::uint64_t progress_ = 0;             // virtual only: pushes and pops, to detect a deadlock
-
-  std::atomic<bool> stop_requested_{false};
-  std::mutex fatal_mutex_;
-  std::exception_ptr fatal_;
-  bool fatal_thrown_ = false;
-
-  mutable std::mutex cells_mutex_;
-  std::map<ActorId, CellPtr> cells_; // by id: spawn order, never by address
-  ActorId next_id_ = 1;
-  bool shut_down_ = false;
-
-  struct Counters {
-    std::atomic<std::uint64_t> sent{0}, handled{0}, failures{0}, restarts{0}, dropped_overflow{0},
-        dropped_on_stop{0}, dead_letters{0}, late_replies{0};
-  };
-  mutable Counters counters_;
+  const std::unique_ptr<detail::Core> core_;
 };
 
 } // namespace adea::runtime

@@ -2,7 +2,7 @@
 // Supervision: an exception thrown in a handler (or a failed job) reaches the actor's parent,
 // which decides what happens to the child. Top-level actors have the runtime as parent: there
 // `escalate` is fatal (the run stops and run_*() rethrows), so nothing fails silently.
-#include "runtime/mailbox.hpp"
+#include "runtime/mailbox_options.hpp"
 
 #include <exception>
 #include <string>

@@ -3,6 +3,7 @@ adea_add_test(test_runtime
   LABEL runtime
   LIBS adea_runtime
   SOURCES
+    detail/virtual_clock_test.cpp
     determinism_test.cpp
     jobs_test.cpp
     mailbox_test.cpp

@@ -16,7 +16,7 @@ extern "C" void __tsan_release(void* addr);
 #define ADEA_TSAN_RELEASE(p) ((void)(p))
 #endif
 
-namespace adea::runtime {
+namespace adea::runtime::detail {
 
 class FiberMutex {
 public:
@@ -43,4 +43,4 @@ private:
 // Waits with a FiberMutex (any lockable): parks the fiber, not the thread.
 using FiberCondition = boost::fibers::condition_variable_any;
 
-} // namespace adea::runtime
+} // namespace adea::runtime::detail

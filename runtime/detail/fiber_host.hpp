@@ -1,8 +1,11 @@
 #pragma once
 // Where actor fibers live. Virtual clock: all on the event-loop thread (LocalFiberHost), so that
 // handling is one deterministic sequence. Real clock: spread over a pool of threads
-// (FiberThreads), each running its fibers with Boost.Fiber's round-robin scheduler.
-#include "runtime/fiber_mutex.hpp"
+// (FiberThreads), each running its fibers with Boost.Fiber's round-robin scheduler. Both:
+// launch(body) starts a fiber; join_all() waits for every launched fiber to end (their mailboxes
+// must be closed first).
+#include "runtime/detail/fiber_mutex.hpp"
+
 #include <boost/fiber/fiber.hpp>
 
 #include <atomic>
@@ -12,21 +15,13 @@
 #include <thread>
 #include <vector>
 
-namespace adea::runtime {
+namespace adea::runtime::detail {
 
-class FiberHost {
-public:
-  virtual ~FiberHost() = default;
-  virtual void launch(std::function<void()> body) = 0;
-  // Waits for every launched fiber to end (their mailboxes must be closed first).
-  virtual void join_all() = 0;
-};
-
-class LocalFiberHost final : public FiberHost {
+class LocalFiberHost {
 public:
   LocalFiberHost() : owner_(std::this_thread::get_id()) {}
-  void launch(std::function<void()> body) override;
-  void join_all() override;
+  void launch(std::function<void()> body);
+  void join_all();
   bool on_owner_thread() const { return std::this_thread::get_id() == owner_; }
 
 private:
@@ -34,12 +29,14 @@ private:
   std::vector<boost::fibers::fiber> fibers_;
 };
 
-class FiberThreads final : public FiberHost {
+class FiberThreads {
 public:
   explicit FiberThreads(unsigned threads);
-  ~FiberThreads() override;
-  void launch(std::function<void()> body) override;
-  void join_all() override;
+  ~FiberThreads();
+  FiberThreads(const FiberThreads&) = delete;
+  FiberThreads& operator=(const FiberThreads&) = delete;
+  void launch(std::function<void()> body);
+  void join_all();
 
 private:
   struct Lane {
@@ -60,4 +57,4 @@ private:
   bool joined_ = false;
 };
 
-} // namespace adea::runtime
+} // namespace adea::runtime::detail

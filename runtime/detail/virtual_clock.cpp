@@ -1,8 +1,8 @@
-#include "runtime/virtual_clock.hpp"
+#include "runtime/detail/virtual_clock.hpp"
 
 #include <algorithm>
 
-namespace adea::runtime {
+namespace adea::runtime::detail {
 
 std::uint32_t VirtualClock::take_slot(std::function<void()> fire, bool timer) {
   std::uint32_t slot;
@@ -190,4 +190,4 @@ VirtualClock::Step VirtualClock::step(Time limit, const std::function<bool()>& h
   }
 }
 
-} // namespace adea::runtime
+} // namespace adea::runtime::detail

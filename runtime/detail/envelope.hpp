@@ -6,10 +6,9 @@
 #include <exception>
 #include <memory>
 
-namespace adea::runtime {
+namespace adea::runtime::detail {
 
 class ActorCell;
-using CellPtr = std::shared_ptr<ActorCell>;
 struct FailureReport;
 
 enum class EnvelopeKind : std::uint8_t {
@@ -40,4 +39,4 @@ inline bool is_system(EnvelopeKind k) {
   return k != EnvelopeKind::user && k != EnvelopeKind::request && k != EnvelopeKind::reply;
 }
 
-} // namespace adea::runtime
+} // namespace adea::runtime::detail

@@ -1,6 +1,6 @@
-#include "runtime/worker_pool.hpp"
+#include "runtime/detail/worker_pool.hpp"
 
-namespace adea::runtime {
+namespace adea::runtime::detail {
 
 WorkerPool::WorkerPool(unsigned threads) : available_(threads) {
   threads_.reserve(threads);
@@ -70,4 +70,4 @@ void WorkerPool::serve() {
   }
 }
 
-} // namespace adea::runtime
+} // namespace adea::runtime::detail

@@ -1,9 +1,9 @@
-#include "runtime/fiber_host.hpp"
+#include "runtime/detail/fiber_host.hpp"
 
 #include <mutex>
 #include <stdexcept>
 
-namespace adea::runtime {
+namespace adea::runtime::detail {
 
 void LocalFiberHost::launch(std::function<void()> body) {
   if (!on_owner_thread()) {
@@ -87,4 +87,4 @@ void FiberThreads::join_all() {
   }
 }
 
-} // namespace adea::runtime
+} // namespace adea::runtime::detail

@@ -6,24 +6,30 @@
 // job holds back the clock: an event may fire only if no running job could still deliver at or
 // before it, i.e. the event's key is below every running job's (submit + min_cost, seq). A job
 // may raise that bound while it runs (promise_job), letting the clock go further.
-#include "runtime/clock.hpp"
+#include "runtime/detail/timer_handle.hpp"
+#include "runtime/time.hpp"
 
 #include <atomic>
 #include <compare>
 #include <condition_variable>
+#include <functional>
 #include <map>
 #include <mutex>
 #include <set>
 #include <vector>
 
-namespace adea::runtime {
+namespace adea::runtime::detail {
 
-class VirtualClock final : public Clock {
+class VirtualClock {
 public:
-  Time now() const override { return Time(now_.load(std::memory_order_acquire)); }
-  TimerHandle schedule(Time at, std::function<void()> fire) override;
-  void cancel(TimerHandle handle) override;
-  std::size_t pending_timers() const override;
+  Time now() const { return Time(now_.load(std::memory_order_acquire)); }
+  // Calls fire() at instant `at` (at once if it is past), on the event-loop thread, in
+  // (at, sequence) order. fire() must not block.
+  TimerHandle schedule(Time at, std::function<void()> fire);
+  // A timer already fired or unknown is ignored.
+  void cancel(TimerHandle handle);
+  // Timers scheduled and not yet fired or cancelled.
+  std::size_t pending_timers() const;
 
   struct JobTicket {
     std::uint64_t seq;
@@ -102,4 +108,4 @@ private:
   std::atomic<Time::rep> now_{0};
 };
 
-} // namespace adea::runtime
+} // namespace adea::runtime::detail

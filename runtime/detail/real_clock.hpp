@@ -1,6 +1,7 @@
 #pragma once
 // Wall-clock time: timers on a Boost.Asio io_context served by one timer thread.
-#include "runtime/clock.hpp"
+#include "runtime/detail/timer_handle.hpp"
+#include "runtime/time.hpp"
 
 #include <boost/asio/executor_work_guard.hpp>
 #include <boost/asio/io_context.hpp>
@@ -8,25 +9,32 @@
 
 #include <atomic>
 #include <chrono>
+#include <functional>
 #include <map>
 #include <memory>
 #include <thread>
 
-namespace adea::runtime {
+namespace adea::runtime::detail {
 
-class RealClock final : public Clock {
+class RealClock {
 public:
   RealClock();
-  ~RealClock() override;
+  ~RealClock();
   RealClock(const RealClock&) = delete;
   RealClock& operator=(const RealClock&) = delete;
 
-  Time now() const override;
-  TimerHandle schedule(Time at, std::function<void()> fire) override;
-  void cancel(TimerHandle handle) override;
-  std::size_t pending_timers() const override { return pending_.load(); }
+  // Wall time since the clock was made.
+  Time now() const;
+  // Calls fire() at instant `at` (at once if it is past), on the timer thread. fire() must not
+  // block.
+  TimerHandle schedule(Time at, std::function<void()> fire);
+  // A timer already fired or unknown is ignored. Only asks the timer thread: a timer about to
+  // fire may still fire.
+  void cancel(TimerHandle handle);
+  // Timers scheduled and not yet fired or cancelled.
+  std::size_t pending_timers() const { return pending_.load(); }
   // Cancels every timer and joins the timer thread; later timers never fire. Idempotent.
-  void shutdown() override;
+  void shutdown();
 
 private:
   const std::chrono::steady_clock::time_point start_;
@@ -40,4 +48,4 @@ private:
   bool shut_down_ = false;
 };
 
-} // namespace adea::runtime
+} // namespace adea::runtime::detail

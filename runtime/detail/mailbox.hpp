@@ -2,24 +2,14 @@
 // An actor's mailbox: a FIFO queue, optionally bounded, with the overflow policy chosen per
 // mailbox. Fiber-aware (Boost.Fiber mutex and condition variables), so a blocked sender parks
 // only its own fiber, and senders on other threads work too.
-#include "runtime/envelope.hpp"
-
-#include "runtime/fiber_mutex.hpp"
+#include "runtime/detail/envelope.hpp"
+#include "runtime/detail/fiber_mutex.hpp"
+#include "runtime/mailbox_options.hpp"
 
 #include <cstddef>
 #include <deque>
 
-namespace adea::runtime {
-
-enum class Overflow {
-  block_sender, // the sender waits for room: nothing is lost
-  drop_oldest,  // the oldest pending message is discarded and counted: the sender never stalls
-};
-
-struct MailboxOptions {
-  std::size_t capacity = 0; // 0: unbounded
-  Overflow overflow = Overflow::block_sender;
-};
+namespace adea::runtime::detail {
 
 class Mailbox {
 public:
@@ -48,4 +38,4 @@ private:
   bool closed_ = false;
 };
 
-} // namespace adea::runtime
+} // namespace adea::runtime::detail

@@ -1,9 +1,9 @@
-#include "runtime/mailbox.hpp"
+#include "runtime/detail/mailbox.hpp"
 
 #include <algorithm>
 #include <mutex>
 
-namespace adea::runtime {
+namespace adea::runtime::detail {
 
 Mailbox::Push Mailbox::push(Envelope&& e, Envelope* evicted) {
   std::unique_lock lock(mutex_);
@@ -65,4 +65,4 @@ std::deque<Envelope> Mailbox::close() {
   return pending;
 }
 
-} // namespace adea::runtime
+} // namespace adea::runtime::detail

@@ -8,7 +8,7 @@
 #include <thread>
 #include <vector>
 
-namespace adea::runtime {
+namespace adea::runtime::detail {
 
 class WorkerPool {
 public:
@@ -38,4 +38,4 @@ private:
   std::vector<std::thread> threads_;
 };
 
-} // namespace adea::runtime
+} // namespace adea::runtime::detail

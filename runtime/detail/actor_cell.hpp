@@ -3,11 +3,10 @@
 // timers and open requests, its children, and the supervision of its failures. Everything but
 // stop() and the counters is touched only on the actor's own fiber.
 #include "runtime/actor.hpp"
-#include "runtime/clock.hpp"
-#include "runtime/mailbox.hpp"
+#include "runtime/detail/fiber_mutex.hpp"
+#include "runtime/detail/mailbox.hpp"
+#include "runtime/detail/timer_handle.hpp"
 #include "runtime/stats.hpp"
-
-#include "runtime/fiber_mutex.hpp"
 
 #include <atomic>
 #include <map>
@@ -16,7 +15,9 @@
 #include <string>
 #include <vector>
 
-namespace adea::runtime {
+namespace adea::runtime::detail {
+
+class Core;
 
 // The failed child's fiber waits in wait() until the parent decides. (Not a fibers::promise:
 // its shared state uses atomic_thread_fence, which GCC's TSan rejects.)
@@ -33,13 +34,13 @@ private:
 
 class ActorCell : public std::enable_shared_from_this<ActorCell> {
 public:
-  ActorCell(Runtime& runtime, ActorId id, std::string name, ActorCell* parent, Factory factory,
+  ActorCell(Core& core, ActorId id, std::string name, ActorCell* parent, Factory factory,
             SpawnOptions options);
 
   ActorId id() const { return id_; }
   const std::string& name() const { return name_; }
   Mailbox& mailbox() { return mailbox_; }
-  Runtime& runtime() { return runtime_; }
+  Core& core() { return core_; }
 
   void run();               // the fiber body
   void stop(StopMode mode); // any thread
@@ -52,9 +53,11 @@ public:
     sent_.store(sent_.load(std::memory_order_relaxed) + 1, std::memory_order_relaxed);
   }
   std::uint64_t sent() const { return sent_.load(std::memory_order_relaxed); }
+  // A timer fired: its envelope into the mailbox. Called by the scheduler's timer closure.
+  void post_timer(TimerId id);
 
 private:
-  friend class Context;
+  friend class runtime::Context;
   struct Timer {
     std::function<void(Context&)> fire;
     Duration period; // zero: one-shot
@@ -90,11 +93,9 @@ private:
   void finish();
 
   TimerId add_timer(Duration delay, Duration period, std::function<void(Context&)> fire);
-  TimerHandle arm(TimerId id, Time due);
-  void post_timer(TimerId id); // a timer fired: its envelope into the mailbox
   void cancel_timer(TimerId id);
 
-  Runtime& runtime_;
+  Core& core_;
   const ActorId id_;
   const std::string name_;
   ActorCell* const parent_; // null for top-level; parents outlive children (runtime owns cells)
@@ -123,4 +124,4 @@ private:
   std::atomic<int> stop_state_{stop_running};
 };
 
-} // namespace adea::runtime
+} // namespace adea::runtime::detail

@@ -1,10 +1,10 @@
-#include "runtime/actor_cell.hpp"
+#include "runtime/detail/actor_cell.hpp"
 
-#include "runtime/runtime.hpp"
+#include "runtime/detail/core.hpp"
 
 #include <stdexcept>
 
-namespace adea::runtime {
+namespace adea::runtime::detail {
 
 void FailureReport::decide(Directive d) {
   {
@@ -23,10 +23,10 @@ Directive FailureReport::wait() {
   return *decision_;
 }
 
-ActorCell::ActorCell(Runtime& runtime, ActorId id, std::string name, ActorCell* parent,
-                     Factory factory, SpawnOptions options)
-    : runtime_(runtime), id_(id), name_(std::move(name)), parent_(parent),
-      factory_(std::move(factory)), options_(options), mailbox_(options.mailbox), ctx_(*this) {}
+ActorCell::ActorCell(Core& core, ActorId id, std::string name, ActorCell* parent, Factory factory,
+                     SpawnOptions options)
+    : core_(core), id_(id), name_(std::move(name)), parent_(parent), factory_(std::move(factory)),
+      options_(options), mailbox_(options.mailbox), ctx_(*this) {}
 
 void ActorCell::add_child(CellPtr child) {
   std::lock_guard lock(children_mutex_);
@@ -43,12 +43,12 @@ void ActorCell::run() {
     start_instance();
     return true;
   });
-  runtime_.message_done(); // started() counts as busy, see Runtime::spawn_cell
+  core_.busy_done(); // started() counts as busy, see Core::spawn
   std::deque<Envelope> batch;
   std::int64_t done = 0; // handled but not yet subtracted from the runtime's busy count
   while (alive) {
     if (batch.empty()) {
-      runtime_.message_done(done); // before waiting: the virtual loop must see us idle
+      core_.busy_done(done); // before waiting: the virtual loop must see us idle
       done = 0;
       if (!mailbox_.pop_batch(batch)) {
         break;
@@ -56,7 +56,7 @@ void ActorCell::run() {
     }
     Envelope e = std::move(batch.front());
     batch.pop_front();
-    runtime_.note_progress();
+    core_.scheduler().taken();
     alive = guarded([&] { return handle(e); }) && !stop_self_;
     ++done;
     if (stop_state_.load(std::memory_order_relaxed) == stop_pending &&
@@ -64,13 +64,13 @@ void ActorCell::run() {
       break; // stopped from outside: what we hold is dropped, as the mailbox's rest is
     }
   }
-  runtime_.message_done(done);
-  runtime_.dropped(*this, std::move(batch), "stopped");
+  core_.busy_done(done);
+  core_.dropped(*this, std::move(batch), "stopped");
   finish();
 }
 
 bool ActorCell::handle(Envelope& e) {
-  runtime_.trace_receive(*this, e);
+  core_.trace_receive(*this, e);
   ctx_.current_ = &e;
   struct Reset {
     Context& ctx;
@@ -120,7 +120,7 @@ void ActorCell::on_timer(TimerId id) {
   if (it->second.period > Duration::zero()) {
     // Next due from the previous due, not from now: a real-clock period does not drift.
     it->second.due += it->second.period;
-    it->second.handle = arm(id, it->second.due);
+    it->second.handle = core_.scheduler().arm(*this, id, it->second.due);
   } else {
     timers_.erase(it);
   }
@@ -144,7 +144,7 @@ std::optional<Context::AnswerFn> ActorCell::take_request(std::uint64_t request) 
 void ActorCell::on_answer(std::uint64_t request, MessagePtr answer) {
   auto fn = take_request(request);
   if (!fn) {
-    runtime_.counters_.late_replies.fetch_add(1, std::memory_order_relaxed);
+    core_.counters().late_replies.fetch_add(1, std::memory_order_relaxed);
     return;
   }
   if (!answer) {
@@ -169,7 +169,7 @@ void ActorCell::on_child_failed(FailureReport& report) {
 
 bool ActorCell::on_failure(std::exception_ptr error) {
   failures_.fetch_add(1);
-  runtime_.counters_.failures.fetch_add(1);
+  core_.counters().failures.fetch_add(1);
   const Directive d = decide(error);
   if (d != Directive::restart) {
     return false;
@@ -179,7 +179,7 @@ bool ActorCell::on_failure(std::exception_ptr error) {
   }
   ++restarts_done_;
   restarts_.fetch_add(1);
-  runtime_.counters_.restarts.fetch_add(1);
+  core_.counters().restarts.fetch_add(1);
   return guarded([&] {
     clear_instance();
     start_instance();
@@ -190,12 +190,12 @@ bool ActorCell::on_failure(std::exception_ptr error) {
 Directive ActorCell::decide(const std::exception_ptr& error) {
   ChildFailure failure{ActorRef(shared_from_this()), error, options_.on_failure};
   if (parent_ == nullptr) {
-    return runtime_.root_decides(failure);
+    return core_.root_decides(failure);
   }
   auto report = std::make_shared<FailureReport>();
   report->failure = failure;
   Envelope e{EnvelopeKind::child_failed, 0, this, nullptr, {}, report}; // the error is in report
-  if (!runtime_.post(parent_, std::move(e))) {
+  if (!core_.post(parent_, std::move(e))) {
     return Directive::stop; // the parent is gone: nobody can take responsibility
   }
   return report->wait(); // parks this fiber until the parent has decided
@@ -210,7 +210,7 @@ void ActorCell::start_instance() {
 
 void ActorCell::clear_instance() {
   for (auto& [id, timer] : timers_) {
-    runtime_.clock_->cancel(timer.handle);
+    core_.scheduler().cancel(timer.handle);
   }
   timers_.clear();
   requests_.clear();
@@ -228,9 +228,9 @@ void ActorCell::clear_instance() {
 void ActorCell::finish() {
   stopped_ = true;
   if (stop_state_.exchange(stop_finished) == stop_pending) {
-    runtime_.message_done(); // the stop request counted as busy until now
+    core_.busy_done(); // the stop request counted as busy until now
   }
-  runtime_.dropped(*this, mailbox_.close(), "stopped");
+  core_.dropped(*this, mailbox_.close(), "stopped");
   clear_instance();
 }
 
@@ -238,54 +238,37 @@ void ActorCell::stop(StopMode mode) {
   stop_mode_ = mode;
   // A stop request is work for the actor's fiber (finish()): it counts as busy until done, so
   // the virtual loop lets the fiber run and "quiescent" waits for it.
-  runtime_.busy_.fetch_add(1, std::memory_order_acq_rel);
+  core_.busy_add();
   int expected = stop_running;
   if (!stop_state_.compare_exchange_strong(expected, stop_pending)) {
-    runtime_.message_done(); // already stopping or stopped
+    core_.busy_done(); // already stopping or stopped
   }
   if (mode == StopMode::drain) {
-    runtime_.post(this, Envelope{EnvelopeKind::stop, 0, nullptr, nullptr, {}, {}});
+    core_.post(this, Envelope{EnvelopeKind::stop, 0, nullptr, nullptr, {}, {}});
   } else {
-    runtime_.dropped(*this, mailbox_.close(), "stopped");
+    core_.dropped(*this, mailbox_.close(), "stopped");
   }
 }
 
 TimerId ActorCell::add_timer(Duration delay, Duration period, std::function<void(Context&)> fire) {
   const TimerId id = next_timer_++;
-  const Time due = runtime_.now() + delay;
+  const Time due = core_.now() + delay;
   // Tracked before it is armed: a timer in the clock is always one clear_instance() cancels.
   Timer& timer = timers_.emplace(id, Timer{std::move(fire), period, due, 0}).first->second;
-  timer.handle = arm(id, due);
+  timer.handle = core_.scheduler().arm(*this, id, due);
   return id;
 }
 
-TimerHandle ActorCell::arm(TimerId id, Time due) {
-  if (runtime_.vclock_ == nullptr) {
-    // Real clock: cancel() only asks the timer thread, so a closure may still run after the
-    // actor ended; the weak_ptr sees whether the cell is still there.
-    return runtime_.clock_->schedule(due, [weak = weak_from_this(), id] {
-      if (auto cell = weak.lock()) {
-        cell->post_timer(id);
-      }
-    });
-  }
-  // Virtual clock: a plain pointer. A cell lives until the runtime's shutdown, every way an actor
-  // ends (stop, failure, restart, shutdown) cancels its timers in clear_instance(), and a
-  // cancelled virtual timer never fires. Two words also fit in std::function's own storage: no
-  // allocation per timer.
-  return runtime_.clock_->schedule(due, [cell = this, id] { cell->post_timer(id); });
-}
-
 void ActorCell::post_timer(TimerId id) {
-  runtime_.post(this, Envelope{EnvelopeKind::timer, id, nullptr, nullptr, {}, {}});
+  core_.post(this, Envelope{EnvelopeKind::timer, id, nullptr, nullptr, {}, {}});
 }
 
 void ActorCell::cancel_timer(TimerId id) {
   auto it = timers_.find(id);
   if (it != timers_.end()) {
-    runtime_.clock_->cancel(it->second.handle);
+    core_.scheduler().cancel(it->second.handle);
     timers_.erase(it);
   }
 }
 
-} // namespace adea::runtime
+} // namespace adea::runtime::detail

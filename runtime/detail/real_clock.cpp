@@ -1,8 +1,8 @@
-#include "runtime/real_clock.hpp"
+#include "runtime/detail/real_clock.hpp"
 
 #include <boost/asio/post.hpp>
 
-namespace adea::runtime {
+namespace adea::runtime::detail {
 
 RealClock::RealClock()
     : start_(std::chrono::steady_clock::now()), work_(boost::asio::make_work_guard(io_)),
@@ -60,4 +60,4 @@ void RealClock::cancel(TimerHandle handle) {
   });
 }
 
-} // namespace adea::runtime
+} // namespace adea::runtime::detail
