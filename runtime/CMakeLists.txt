@@ -16,8 +16,9 @@ adea_add_library(adea_runtime
   detail/virtual_clock.cpp
   detail/virtual_scheduler.cpp
   detail/worker_pool.cpp)
-target_link_libraries(adea_runtime PUBLIC Boost::fiber Boost::context protobuf::libprotobuf
-                                          Threads::Threads)
+# Fibers and contexts are the internals' business: the public headers need only protobuf.
+target_link_libraries(adea_runtime PUBLIC protobuf::libprotobuf Threads::Threads
+                                   PRIVATE Boost::fiber Boost::context)
 if(ADEA_SANITIZE STREQUAL "thread")
   # Boost.Asio's own headers (its fenced_block) use std::atomic_thread_fence, which GCC warns
   # TSan does not model. Third-party code on the timer thread only; our code keeps -Werror=tsan.

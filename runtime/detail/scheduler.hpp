@@ -53,8 +53,8 @@ public:
 
   // Waits until no envelope is queued or being handled (shutdown(StopMode::drain)).
   virtual void drain() = 0;
-  // Once every mailbox is closed: joins the actor fibers, then the jobs (still computing ones
-  // finish; their results become dead letters), then the clock's own threads.
+  // Once every mailbox is closed: joins the actor fibers, then the jobs (those still queued or
+  // computing finish; their results are never handled), then the clock's own threads.
   virtual void shutdown() = 0;
 };
 

@@ -105,7 +105,7 @@ void VirtualScheduler::drain() {
 
 void VirtualScheduler::shutdown() {
   host_.join_all();
-  jobs_.reset(); // runs the jobs still queued on this thread
+  jobs_.reset(); // finishes the queued jobs; their results stay in the clock, never fired
 }
 
 } // namespace adea::runtime::detail
