@@ -97,8 +97,12 @@ TEST(Shutdown, RealRuntimeWithTimersAndJobsShutsDown) {
   std::this_thread::sleep_for(5ms); // let them start
   rt.send(peers[0], i64(0));
   EXPECT_EQ(rt.run_for(30ms), RunResult::time_reached);
+  while (rt.stats().handled == 0) { // a loaded host may not have run any fiber yet
+    rt.run_for(10ms);
+  }
+  const std::uint64_t handled = rt.stats().handled;
   rt.shutdown();
-  EXPECT_GT(rt.stats().handled, 0u);
+  EXPECT_GE(rt.stats().handled, handled); // the counts outlive the actors' cells
 }
 
 } // namespace
