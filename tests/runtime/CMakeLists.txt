@@ -3,6 +3,7 @@ adea_add_test(test_runtime
   LABELS runtime unit
   LIBS adea_runtime
   SOURCES
+    detail/virtual_clock_test.cpp
     determinism_test.cpp
     jobs_test.cpp
     mailbox_test.cpp
