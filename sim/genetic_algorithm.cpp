@@ -2,9 +2,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <numeric>
 
 #include "sim/config_error.hpp"
+#include "sim/model.hpp"
 
 namespace adea::sim {
 
@@ -28,7 +30,7 @@ GaParams make_ga_params(const proto::GaConfig& c) {
   }
   if (!(c.sim_rate_steps_per_s() > 0.0f && std::isfinite(c.sim_rate_steps_per_s()))) {
     throw ConfigError("ga.sim_rate_steps_per_s",
-                      "must be > 0, is " + std::to_string(c.sim_rate_steps_per_s()));
+                      "must be > 0, is " + format_number(c.sim_rate_steps_per_s()));
   }
   GaParams p;
   p.population_size = c.population_size();
@@ -40,6 +42,25 @@ GaParams make_ga_params(const proto::GaConfig& c) {
       c.mutation() == proto::MUTATION_STEP ? MutationOperator::step : MutationOperator::replace;
   p.sim_rate_steps_per_s = c.sim_rate_steps_per_s();
   return p;
+}
+
+void check_run_time(const GaParams& ga, const Model& model, std::uint64_t generations) {
+  const double counted = static_cast<double>(std::max<std::uint64_t>(generations, 1));
+  const double steps = static_cast<double>(ga.population_size) * model.evaluation_steps;
+  const double longest_s = counted * steps / ga.sim_rate_steps_per_s;
+  if (!(longest_s <= kMaxRunVirtualTimeS)) {
+    char longest[32];
+    std::snprintf(longest, sizeof longest, "%.3g", longest_s);
+    throw ConfigError("ga.sim_rate_steps_per_s",
+                      format_number(ga.sim_rate_steps_per_s) + " steps/s: " +
+                          (generations == 0 ? std::string("a generation")
+                                            : std::to_string(generations) + " generations") +
+                          " of " + std::to_string(ga.population_size) + " x " +
+                          std::to_string(model.evaluation_steps) + " simulated steps could last " +
+                          longest + " s of virtual time, more than the " +
+                          format_number(kMaxRunVirtualTimeS) +
+                          " s (about 31 years) a run may count");
+  }
 }
 
 Population initial_population(const GaParams& params, Rng& rng) {

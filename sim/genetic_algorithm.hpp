@@ -34,6 +34,19 @@ struct GaParams {
 // Validates the config (ConfigError naming the field) and derives elite_count.
 GaParams make_ga_params(const proto::GaConfig& config);
 
+struct Model;
+
+// The runtime counts time in 64-bit nanoseconds (about 292 years). A run is refused before it
+// starts if it could last longer than this on its robots' clocks, with a margin for the world's
+// timers beyond its end.
+inline constexpr double kMaxRunVirtualTimeS = 1e9;
+
+// Throws ConfigError("ga.sim_rate_steps_per_s") if `generations` generations, each of
+// population_size evaluations run to the full model.evaluation_steps, could cost more than
+// kMaxRunVirtualTimeS at sim_rate_steps_per_s. generations 0 (a robot that runs until it is
+// stopped): one generation. Under this bound no job's cost overflows the clock either.
+void check_run_time(const GaParams& ga, const Model& model, std::uint64_t generations);
+
 using Population = std::vector<Genome>;
 
 // The seed of member `member`'s evaluation in generation `generation` of robot `robot`: fresh start

@@ -42,12 +42,31 @@ void check_world(const char* name, double value, double lo, double hi, bool open
   check_range(std::string("world.") + name, value, lo, hi, open_below);
 }
 
+constexpr double kMinDurationS = 0.001;
+
+// The contact grid's cells per side, at most (a cell: body radius + sensor reach): its cells are
+// allocated up front, side x side of them.
+constexpr double kMaxGridSide = 2048;
+
+ConfigError too_dense(const WorldParams& p, std::uint32_t robots) {
+  return ConfigError(
+      "world.arena_diameter_mm",
+      std::to_string(robots) + " bodies of radius " + format_number(p.body_radius_mm) +
+          " mm do not fit at random into an arena of diameter " +
+          format_number(2.0 * p.arena_radius_mm) + " mm (they may cover at most " +
+          format_number(100.0 * kMaxStartCoverage) + " % of the disc their centres may occupy)");
+}
+
 } // namespace
 
 RobotTiming robot_timing(const proto::WorldConfig& c) {
-  check_world("tick_s", c.tick_s(), 0.0, 1.0, true);
+  // Durations become timers in the runtime's nanoseconds. At least a millisecond: below 1 ns one
+  // rounds to nothing (a timer that fires forever at the same instant), and each tick or gene
+  // costs the host work (every body stepped and sensed, every robot's SPI exchange), so that a
+  // microsecond's tick would run a 100-second generation for hours.
+  check_world("tick_s", c.tick_s(), kMinDurationS, 1.0, false);
   check_world("max_wheel_speed_steps_s", c.max_wheel_speed_steps_s(), 0.0, 100000.0, true);
-  check_world("ir_message_air_time_s", c.ir_message_air_time_s(), 0.0, 1.0, true);
+  check_world("ir_message_air_time_s", c.ir_message_air_time_s(), kMinDurationS, 1.0, false);
   check_world("ir_messages_per_gene", c.ir_messages_per_gene(), 1.0, 64.0, false);
   // A transceiver cannot start a gene before the previous one has left the air.
   const double gene_air_time_s =
@@ -100,7 +119,25 @@ WorldParams make_world_params(const proto::WorldConfig& c, const SensorTable& ta
       make_sensor_ring(c.sensor_aperture_deg(), p.body_radius_mm, kAllMounts, p.sensors);
   p.cos_half_aperture = ring.cos_half_aperture;
   p.sensor_reach_mm = ring.apex_reach_mm + p.table.range_mm();
+  const double cell_mm = static_cast<double>(p.sensor_reach_mm) + p.body_radius_mm;
+  if (!(c.arena_diameter_mm() / cell_mm <= kMaxGridSide)) {
+    throw ConfigError("world.arena_diameter_mm",
+                      format_number(c.arena_diameter_mm()) + " mm spans more than " +
+                          format_number(kMaxGridSide) + " cells of the world's contact grid (a " +
+                          "cell: body radius + sensor reach, " + format_number(cell_mm) +
+                          " mm): make the arena smaller or the body or sensor table larger");
+  }
   return p;
+}
+
+void check_bodies_fit(const WorldParams& p, std::uint32_t robots) {
+  // Coverage of the disc the centres may occupy: the wall wastes the rim, so this is stricter
+  // than the bodies' share of the arena's area.
+  const double r = p.body_radius_mm;
+  const double centre_radius = p.arena_radius_mm - r;
+  if (static_cast<double>(robots) * r * r > kMaxStartCoverage * centre_radius * centre_radius) {
+    throw too_dense(p, robots);
+  }
 }
 
 // ---- BodyGrid ---------------------------------------------------------------------------------
@@ -161,21 +198,7 @@ WorldPhysics::WorldPhysics(WorldParams params, std::uint32_t robots, std::uint64
 
 void WorldPhysics::place_bodies(std::uint32_t robots) {
   const float r = params_.body_radius_mm;
-  const double area_radius = params_.arena_radius_mm;
-  const auto too_dense = [&] {
-    return ConfigError("world.arena_diameter_mm",
-                       std::to_string(robots) + " bodies of radius " + format_number(r) +
-                           " mm do not fit at random into an arena of diameter " +
-                           format_number(2.0 * area_radius) + " mm (they may cover at most " +
-                           format_number(100.0 * kMaxStartCoverage) +
-                           " % of the disc their centres may occupy)");
-  };
-  // Coverage of the disc the centres may occupy: the wall wastes the rim, so this is stricter
-  // than the bodies' share of the arena's area.
-  const double centre_radius = area_radius - r;
-  if (static_cast<double>(robots) * r * r > kMaxStartCoverage * centre_radius * centre_radius) {
-    throw too_dense();
-  }
+  check_bodies_fit(params_, robots);
   const float free_radius = params_.arena_radius_mm - r - contact_skin_mm_;
   poses_.clear();
   poses_.reserve(robots);
@@ -184,7 +207,7 @@ void WorldPhysics::place_bodies(std::uint32_t robots) {
     Rng rng(derive_seed(seed_, i, StreamPurpose::world, stream_counter(WorldStream::placement, 0)));
     for (int tries = 0;; ++tries) {
       if (tries == kMaxPlacementTries) {
-        throw too_dense();
+        throw too_dense(params_, robots);
       }
       const Vec2 p = uniform_in_disc(rng, free_radius);
       if (!overlaps_any(i, p)) {

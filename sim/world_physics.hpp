@@ -61,6 +61,11 @@ RobotTiming robot_timing(const proto::WorldConfig& config);
 WorldParams make_world_params(const proto::WorldConfig& config,
                               const SensorTable& table = SensorTable::epuck_default());
 
+// Throws ConfigError("world.arena_diameter_mm") unless `robots` bodies can be placed at random in
+// the arena (WorldPhysics refuses them by this same test). A function of the parameters and the
+// count alone, so that a swarm checks it before it builds anything.
+void check_bodies_fit(const WorldParams& params, std::uint32_t robots);
+
 struct WheelSpeeds {
   int left_steps_s = 0;
   int right_steps_s = 0;

@@ -37,6 +37,8 @@ SwarmSummary run_swarm(const SwarmOptions& o) {
   const auto model = std::make_shared<const sim::Model>(sim::make_model(o.config.sim()));
   const sim::GaParams ga = sim::make_ga_params(o.config.ga());
   const sim::WorldParams world = sim::make_world_params(o.config.world(), model->sensor_table);
+  sim::check_bodies_fit(world, o.robots); // before anything is built
+  sim::check_run_time(ga, *model, o.generations);
 
   std::shared_ptr<results::ResultsDb> db;
   if (!o.out_dir.empty()) {

@@ -8,6 +8,8 @@
 #include "apps/cli/json.hpp"
 #include "robot/evolution.hpp"
 #include "robot/genome_codec.hpp"
+#include "sim/genetic_algorithm.hpp"
+#include "sim/model.hpp"
 
 namespace adea::app {
 
@@ -34,6 +36,8 @@ int run(const cli::ParsedOptions& options) {
   evo.seed = *options.get_u64("seed");
   evo.generations = static_cast<std::uint32_t>(*options.get_int("generations", 1, 1000000));
   evo.threads = static_cast<unsigned>(*options.get_int("threads", 0, 1024));
+  sim::check_run_time(sim::make_ga_params(evo.config.ga()), sim::make_model(evo.config.sim()),
+                      evo.generations);
   const bool json = options.has("json");
 
   if (!json) {

@@ -39,24 +39,29 @@ void check_counts(const proto::Experiment& e) {
   }
 }
 
-// Throws ConfigError naming the field if the swarm would refuse this configuration.
-void validate_config(const proto::Config& config) {
+// Throws ConfigError naming the field if the swarm would refuse this configuration for any of
+// the experiment's group sizes and its generations.
+void validate_config(const proto::Config& config, const proto::Experiment& e) {
   const auto model = sim::make_model(config.sim());
-  sim::make_ga_params(config.ga());
-  sim::make_world_params(config.world(), model.sensor_table);
+  sim::check_run_time(sim::make_ga_params(config.ga()), model, e.generations());
+  const auto world = sim::make_world_params(config.world(), model.sensor_table);
+  for (const auto g : e.group_sizes()) {
+    sim::check_bodies_fit(world, g);
+  }
 }
 
 // The base configuration with `field=value` applied, as `--set` would (then the sensor table
 // CSV it names is read, as cli::load_config does: a sweep may name another file); errors name
 // the sweep.
 proto::Config with_override(const proto::Config& base, const std::string& field,
-                            const std::string& value, int sweep_index) {
+                            const std::string& value, int sweep_index,
+                            const proto::Experiment& experiment) {
   const std::string where = "sweep[" + std::to_string(sweep_index) + "] field \"" + field + "\"";
   proto::Config config = base;
   try {
     cli::apply_override(field + "=" + value, config);
     cli::load_sensor_table_csv(config);
-    validate_config(config);
+    validate_config(config, experiment);
   } catch (const sim::ConfigError& e) {
     throw sim::ConfigError(where, "value \"" + value + "\": " + e.what());
   }
@@ -79,7 +84,7 @@ Plan plan_experiment(const std::string& text, const std::string& source) {
 
   proto::Config base = e.base();
   cli::load_sensor_table_csv(base);
-  validate_config(base);
+  validate_config(base, e);
 
   // The configurations, one per sweep value, in file order; a single base one without a sweep.
   struct Variant {
@@ -105,7 +110,7 @@ Plan plan_experiment(const std::string& text, const std::string& source) {
       throw sim::ConfigError(where + ".values", "is empty for field \"" + sweep.field() + "\"");
     }
     for (const auto& v : sweep.values()) {
-      variants.push_back({sweep.field(), v, with_override(base, sweep.field(), v, s)});
+      variants.push_back({sweep.field(), v, with_override(base, sweep.field(), v, s, e)});
     }
   }
 

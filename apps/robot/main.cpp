@@ -69,6 +69,7 @@ int run(const cli::ParsedOptions& options, StopSignals& signals) {
   }
   const auto model = std::make_shared<const sim::Model>(sim::make_model(config.sim()));
   const sim::GaParams ga = sim::make_ga_params(config.ga());
+  sim::check_run_time(ga, *model, generations);
   // The robot's hardware figures live in WorldConfig (tick, wheel speed, gene timing), checked
   // as adea swarm checks them.
   const sim::RobotTiming timing = sim::robot_timing(config.world());

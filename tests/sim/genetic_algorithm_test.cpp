@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include "sim/config_error.hpp"
+#include "sim/model.hpp"
 
 namespace adea::sim {
 namespace {
@@ -47,6 +48,45 @@ TEST(GaParams, BadValuesNameTheField) {
   EXPECT_EQ(field_of([](auto& c) { c.set_elite_fraction(1.0f); }), "ga.elite_fraction");
   EXPECT_EQ(field_of([](auto& c) { c.set_mutation_rate(-0.1f); }), "ga.mutation_rate");
   EXPECT_EQ(field_of([](auto& c) { c.set_sim_rate_steps_per_s(0.0f); }), "ga.sim_rate_steps_per_s");
+}
+
+// The runtime's clock is 64-bit nanoseconds: a run whose generations could outlast it is refused
+// before it starts, not when a job's cost overflows.
+TEST(GaParams, ARunLongerThanTheClockCountsIsRefused) {
+  const Model model = default_model(); // 1500 steps
+  auto ga = paper_params();            // 10 members, 150 steps/s: 100 s a generation
+  EXPECT_NO_THROW(check_run_time(ga, model, 30));
+  EXPECT_NO_THROW(check_run_time(ga, model, 10000000)); // 1e9 s, just
+  EXPECT_THROW(check_run_time(ga, model, 10000001), ConfigError);
+  ga.sim_rate_steps_per_s = 1e-30f;
+  try {
+    check_run_time(ga, model, 2);
+    ADD_FAILURE() << "1e-30 steps/s accepted";
+  } catch (const ConfigError& e) {
+    EXPECT_EQ(e.field(), "ga.sim_rate_steps_per_s");
+    EXPECT_NE(std::string(e.what()).find("1e-30 steps/s"), std::string::npos) << e.what();
+  }
+  // 0 generations (a robot run until stopped): its one generation must fit.
+  EXPECT_THROW(check_run_time(ga, model, 0), ConfigError);
+  ga.sim_rate_steps_per_s = 1e-5f; // 1.5e9 s a generation
+  EXPECT_THROW(check_run_time(ga, model, 0), ConfigError);
+  ga.sim_rate_steps_per_s = 1e-3f;
+  EXPECT_NO_THROW(check_run_time(ga, model, 0));
+}
+
+TEST(GaParams, MessagesShowSmallValuesAsWritten) {
+  proto::GaConfig c;
+  c.set_sim_rate_steps_per_s(-1e-30f);
+  try {
+    make_ga_params(c);
+    ADD_FAILURE() << "a negative rate accepted";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("is -1e-30"), std::string::npos) << e.what();
+  }
+  EXPECT_EQ(format_number(0.04f), "0.04");
+  EXPECT_EQ(format_number(1e-30f), "1e-30");
+  EXPECT_EQ(format_number(1000000.0), "1000000");
+  EXPECT_EQ(format_number(3e34), "3e+34");
 }
 
 TEST(Ranking, BestFirstAndTiesKeepPositionOrder) {

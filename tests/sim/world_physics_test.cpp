@@ -142,6 +142,52 @@ TEST(WorldParams, RejectsOutOfRangeFieldsByName) {
   expect_rejected(c, "world.ir_messages_per_gene");
 }
 
+// Durations become the runtime's nanosecond timers: below 1 ns one rounds to nothing (a timer
+// firing forever at one instant), and a microsecond's tick would run a generation for hours.
+TEST(WorldParams, DurationsBelowAMillisecondAreRefused) {
+  for (const float tick : {1e-10f, 1e-6f, 0.0009f}) {
+    proto::WorldConfig c;
+    c.set_tick_s(tick);
+    expect_rejected(c, "world.tick_s");
+    try {
+      robot_timing(c); // what adea-robot checks: the same refusal
+      ADD_FAILURE() << "robot_timing accepted tick_s " << tick;
+    } catch (const ConfigError& e) {
+      EXPECT_EQ(e.field(), "world.tick_s");
+    }
+  }
+  proto::WorldConfig c;
+  c.set_tick_s(0.001f);
+  EXPECT_EQ(make_world_params(c).tick_s, 0.001f);
+  // A gene period may be as short as its air time: the air time is bounded instead.
+  c = {};
+  c.set_ir_message_air_time_s(1e-10f);
+  c.set_ir_gene_period_s(1e-9f);
+  expect_rejected(c, "world.ir_message_air_time_s");
+}
+
+// The world's contact grid holds (arena / cell)^2 cells, a cell being body radius + sensor
+// reach: a tiny body with a tiny sensor table must not ask for 10^11 of them.
+TEST(WorldParams, AnArenaOfTooManyGridCellsIsRefused) {
+  proto::WorldConfig c;
+  c.set_body_radius_mm(0.01f);
+  c.set_axle_mm(0.01f);
+  const SensorTable tiny({{0.0f, 4000.0f, 0.0f}, {0.01f, 100.0f, 0.0f}}, epuck::kRawFullScale);
+  try {
+    make_world_params(c, tiny);
+    ADD_FAILURE() << "a grid of 20000 x 20000 cells accepted";
+  } catch (const ConfigError& e) {
+    EXPECT_EQ(e.field(), "world.arena_diameter_mm");
+    EXPECT_NE(std::string(e.what()).find("grid"), std::string::npos) << e.what();
+  }
+  c.set_arena_diameter_mm(20.0f); // 20 mm / 0.03 mm: under 700 cells a side
+  EXPECT_NO_THROW(WorldPhysics(make_world_params(c, tiny), 1, 1));
+  // The largest arena on the default body and table is far from the bound.
+  c = {};
+  c.set_arena_diameter_mm(100000.0f);
+  EXPECT_NO_THROW(make_world_params(c));
+}
+
 // ---- Start poses ------------------------------------------------------------------------------
 
 TEST(WorldStart, PosesAreInsideApartDeterministicAndSeeded) {
@@ -180,6 +226,32 @@ TEST(WorldStart, TooDenseIsAConfigErrorNotALoop) {
   } catch (const ConfigError& e) {
     EXPECT_EQ(e.field(), "world.arena_diameter_mm");
   }
+}
+
+// The swarm asks before it builds anything, by the test the constructor applies.
+TEST(WorldStart, TheFitCheckIsTheConstructorsAndNeedsNoBodies) {
+  proto::WorldConfig c;
+  for (const float arena : {600.0f, 1000.0f, 3000.0f}) {
+    c.set_arena_diameter_mm(arena);
+    const WorldParams p = make_world_params(c);
+    for (std::uint32_t n = 1; n < 400; n += 7) {
+      bool fits = true;
+      try {
+        check_bodies_fit(p, n);
+      } catch (const ConfigError& e) {
+        EXPECT_EQ(e.field(), "world.arena_diameter_mm");
+        fits = false;
+      }
+      bool built = true;
+      try {
+        WorldPhysics(p, n, 1);
+      } catch (const ConfigError&) {
+        built = false;
+      }
+      EXPECT_EQ(fits, built) << n << " bodies in " << arena << " mm";
+    }
+  }
+  EXPECT_THROW(check_bodies_fit(make_world_params(proto::WorldConfig{}), 100000), ConfigError);
 }
 
 TEST(WorldStart, ThousandRobotsInALargeArena) {
