@@ -1,6 +1,5 @@
 // `adea world`: the arena as a TCP server for `adea-robot --hal tcp:...` processes.
 #include <cstdio>
-#include <cstdlib>
 
 #include "apps/adea/commands.hpp"
 #include "apps/cli/config_loader.hpp"
@@ -13,15 +12,6 @@ namespace adea::app {
 
 namespace {
 
-double parse_speed(const std::string& s) {
-  char* end = nullptr;
-  const double v = std::strtod(s.c_str(), &end);
-  if (end == s.c_str() || *end != '\0' || !(v > 0.0) || v > 1000.0) {
-    throw cli::UsageError("--speed: expected a number in (0, 1000], got '" + s + "'");
-  }
-  return v;
-}
-
 int run(const cli::ParsedOptions& options) {
   cli::StopSignals signals; // before the server's threads
 
@@ -31,7 +21,8 @@ int run(const cli::ParsedOptions& options) {
   w.params = sim::make_world_params(config.world(), model.sensor_table);
   w.robots = static_cast<std::uint32_t>(*options.get_int("robots", 1, 100000));
   w.seed = *options.get_u64("seed");
-  w.speed = parse_speed(*options.get("speed"));
+  // A tick's wall period, tick_s / speed, stays between a microsecond and 1000 s.
+  w.speed = *options.get_double("speed", 0.001, 1000.0);
   const auto listen = options.get("listen");
   if (!listen) {
     throw cli::UsageError("--listen HOST:PORT is required (e.g. 127.0.0.1:0)");
@@ -69,7 +60,7 @@ const Command& world_command() {
        {
            {"listen", "HOST:PORT", "address to listen on (port 0: any free one, printed)", ""},
            {"robots", "N", "bodies in the arena (robot ids 0..N-1)", "4"},
-           {"speed", "K", "world seconds per wall second", "1"},
+           {"speed", "K", "world seconds per wall second, in [0.001, 1000]", "1"},
            {"seed", "S", "seed of the start poses and the world's noise", "1"},
            {"config", "FILE", "text-format adea.proto.Config (world and sim parts used)", ""},
            {"set", "PATH=VALUE", "override one config field, e.g. world.ir_range_mm=200", "", true},

@@ -25,14 +25,18 @@ sim::Genome parse_genome(const std::string& text) {
   sim::Genome genome{};
   for (std::size_t i = 0; i < cells.size(); ++i) {
     const std::string& cell = cells[i];
-    float v = 0.0f;
-    const auto* end = cell.data() + cell.size();
-    const auto [ptr, ec] = std::from_chars(cell.data(), end, v);
-    if (cell.empty() || ec != std::errc() || ptr != end || !std::isfinite(v)) {
+    const auto number = parse_number(cell);
+    if (!number || std::isnan(*number)) {
       throw UsageError("--genome: weight " + std::to_string(i + 1) + " is not a number: '" + cell +
                        "'");
     }
-    if (v < -1.0f || v > 1.0f) {
+    // Read as a float (never rounded twice, through a double); one out of a float's range is
+    // either too large, so out of [-1, 1] (1e39, 1e309), or rounds to 0 or a denormal (1e-50).
+    float v = 0.0f;
+    if (std::from_chars(cell.data(), cell.data() + cell.size(), v).ec != std::errc()) {
+      v = std::fabs(*number) < 1.0 ? static_cast<float>(*number) : HUGE_VALF;
+    }
+    if (!(v >= -1.0f && v <= 1.0f)) {
       throw UsageError("--genome: weight " + std::to_string(i + 1) + " must lie in [-1, 1], is " +
                        cell);
     }

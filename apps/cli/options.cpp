@@ -2,7 +2,9 @@
 
 #include <algorithm>
 #include <charconv>
+#include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <sstream>
 
 #include "sim/config_error.hpp"
@@ -69,17 +71,49 @@ std::optional<unsigned long long> ParsedOptions::get_u64(const std::string& name
   return v;
 }
 
+std::optional<double> ParsedOptions::get_double(const std::string& name, double min,
+                                                double max) const {
+  const auto text = get(name);
+  if (!text) {
+    return std::nullopt;
+  }
+  const auto v = parse_number(*text);
+  if (!v || !std::isfinite(*v) || *v < min || *v > max) {
+    throw UsageError("--" + name + ": expected a number in [" + sim::format_number(min) + ", " +
+                     sim::format_number(max) + "], got '" + *text + "'");
+  }
+  return v;
+}
+
+std::optional<double> parse_number(const std::string& text) {
+  double v = 0.0;
+  const auto* end = text.data() + text.size();
+  const auto [ptr, ec] = std::from_chars(text.data(), end, v);
+  if (ptr != end || text.empty()) {
+    return std::nullopt;
+  }
+  if (ec == std::errc::result_out_of_range) {
+    return std::strtod(text.c_str(), nullptr); // +-HUGE_VAL, or what underflows towards 0
+  }
+  return ec == std::errc() ? std::optional<double>(v) : std::nullopt;
+}
+
 ParsedOptions parse_options(const CommandSpec& spec, const std::vector<std::string>& args) {
   ParsedOptions out;
   out.spec_ = &spec;
+  bool options_ended = false; // after "--" every argument is a positional, "--x" included
   for (std::size_t i = 0; i < args.size(); ++i) {
     const std::string& arg = args[i];
-    if (arg == "--help" || arg == "-h") {
+    if (!options_ended && arg == "--") {
+      options_ended = true;
+      continue;
+    }
+    if (!options_ended && (arg == "--help" || arg == "-h")) {
       out.help_ = true;
       continue;
     }
-    if (arg.rfind("--", 0) != 0 || arg.size() == 2) {
-      if (arg.size() != 2 && out.positionals_.size() < spec.positionals.size()) {
+    if (options_ended || arg.rfind("--", 0) != 0) {
+      if (out.positionals_.size() < spec.positionals.size()) {
         out.positionals_.push_back(arg);
         continue;
       }

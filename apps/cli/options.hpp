@@ -50,6 +50,8 @@ public:
   // Typed access; a value that does not parse is a UsageError naming the option.
   std::optional<long long> get_int(const std::string& name, long long min, long long max) const;
   std::optional<unsigned long long> get_u64(const std::string& name) const;
+  // A finite number in [min, max].
+  std::optional<double> get_double(const std::string& name, double min, double max) const;
 
 private:
   friend ParsedOptions parse_options(const CommandSpec&, const std::vector<std::string>&);
@@ -59,7 +61,13 @@ private:
   bool help_ = false;
 };
 
-// Accepts "--name value", "--name=value" and switches; "--help"/"-h" anywhere.
+// `text` as a decimal number in std::from_chars' syntax ("-1.5e3", "inf", "nan"; no leading '+'
+// or space), nullopt if it is not one. One too large for a double is +-inf, one too small 0 (as
+// strtod rounds them), so that a caller's range check, not "not a number", refuses 1e309.
+std::optional<double> parse_number(const std::string& text);
+
+// Accepts "--name value", "--name=value" and switches; "--help"/"-h" anywhere; any argument
+// that does not start with "--" is a positional, and so is every argument after "--".
 ParsedOptions parse_options(const CommandSpec& spec, const std::vector<std::string>& args);
 
 // "usage: <program> <name> ..." (no program: "usage: <name> ...") and every option.
