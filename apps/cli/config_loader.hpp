@@ -15,9 +15,15 @@ namespace adea::cli {
 proto::Config load_config(const std::optional<std::string>& path,
                           const std::vector<std::string>& overrides);
 
-// Applies one override "a.b.c=value" to `config`, as `--set` does. Throws sim::ConfigError
-// naming the assignment (an unknown field, a value of the wrong type).
+// Applies one override "a.b.c=value" to `config`, as `--set` does: the path names one scalar
+// field, and the value is read as that field's type alone: a number (in range of the field's
+// type), true or false, an enum value's name, a string (bare, or one quoted text-format
+// literal). Throws sim::ConfigError naming the assignment (an unknown field, a list or message,
+// a value that is not of the field's type), leaving `config` as it was.
 void apply_override(const std::string& assignment, proto::Config& config);
+
+// The paths ("world.tick_s") of every scalar or list field set in `message`, in field order.
+std::vector<std::string> set_field_paths(const google::protobuf::Message& message);
 
 // Replaces sim.sensor_table by the CSV that sim.sensor_table_csv names, if it names one.
 void load_sensor_table_csv(proto::Config& config);
