@@ -10,7 +10,9 @@
 #include "apps/cli/genome_arg.hpp"
 #include "apps/cli/json.hpp"
 #include "sim/evaluation.hpp"
+#include "sim/genetic_algorithm.hpp"
 #include "sim/sensor_geometry.hpp"
+#include "sim/world_physics.hpp"
 
 namespace adea::app {
 
@@ -134,6 +136,20 @@ int run(const cli::ParsedOptions& options) {
   const std::uint64_t seed = *options.get_u64("seed");
   const auto config = cli::load_config(options.get("config"), options.all("set"));
   const sim::Model model = sim::make_model(config.sim());
+  // A config shared with the other commands may hold ga and world fields: checked as they check
+  // them (out of range is still bad input), then named as ignored, on stderr.
+  sim::make_ga_params(config.ga());
+  sim::make_world_params(config.world(), model.sensor_table);
+  std::string ignored;
+  for (const auto& path : cli::set_field_paths(config)) {
+    if (path.rfind("sim.", 0) != 0) {
+      ignored += (ignored.empty() ? "" : ", ") + path;
+    }
+  }
+  if (!ignored.empty()) {
+    std::fprintf(stderr, "adea evaluate: warning: ignoring %s: evaluate uses only sim.* fields\n",
+                 ignored.c_str());
+  }
 
   std::unique_ptr<CsvTrace> trace;
   if (const auto path = options.get("trace")) {
@@ -163,7 +179,10 @@ const Command& evaluate_command() {
        {
            {"genome", "w1,...,w10", "the 10 controller weights, each in [-1, 1] (required)", ""},
            {"seed", "S", "seed of the start poses and the sensor noise", "1"},
-           {"config", "FILE", "text-format adea.proto.Config (see proto/adea/config.proto)", ""},
+           {"config", "FILE",
+            "text-format adea.proto.Config (see proto/adea/config.proto); only its sim part is "
+            "used, its ga and world parts are checked and named as ignored",
+            ""},
            {"set", "PATH=VALUE", "override one config field, e.g. sim.evaluation_steps=500", "",
             true},
            {"trace", "FILE", "write every robot's pose and sensor readings per step as CSV", ""},
