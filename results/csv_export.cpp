@@ -2,6 +2,8 @@
 
 #include <sqlite3.h>
 
+#include <algorithm>
+#include <array>
 #include <charconv>
 #include <filesystem>
 #include <fstream>
@@ -46,39 +48,83 @@ std::string csv_field(sqlite3_stmt* s, int i) {
   }
 }
 
-} // namespace
+// The tables every results database holds (results_db.cpp creates them all when it opens one).
+constexpr std::array<const char*, 6> kResultsTables{"generations", "evaluations", "receptions",
+                                                    "injections",  "runs",        "meta"};
 
-std::vector<ExportedTable> export_csv(const std::string& db_path, const std::string& out_dir) {
-  if (!std::filesystem::exists(db_path)) {
-    throw std::runtime_error(db_path + ": no such file (run `adea experiment` or `adea swarm` "
-                                       "into that directory first)");
+using Db = std::unique_ptr<sqlite3, DbCloser>;
+
+// `db_path` opened read-only, with the names of its tables; throws as check_results_db says.
+Db open_results_db(const std::string& db_path, std::vector<std::string>& tables) {
+  std::error_code ec;
+  if (!std::filesystem::exists(db_path, ec)) {
+    throw NotAResultsDb(db_path + ": no such file (run `adea experiment` or `adea swarm` into "
+                                  "that directory first)");
+  }
+  if (!std::filesystem::is_regular_file(db_path, ec)) {
+    throw NotAResultsDb(db_path + ": not a file");
   }
   sqlite3* raw = nullptr;
   const int rc = sqlite3_open_v2(db_path.c_str(), &raw, SQLITE_OPEN_READONLY, nullptr);
-  std::unique_ptr<sqlite3, DbCloser> db(raw);
+  Db db(raw);
   const auto fail = [&](const std::string& what) {
-    throw std::runtime_error(db_path + ": " + what + ": " +
-                             (raw ? sqlite3_errmsg(raw) : "out of memory"));
+    const int code = raw ? sqlite3_errcode(raw) : SQLITE_NOMEM;
+    const std::string message =
+        db_path + ": " + what + ": " + (raw ? sqlite3_errmsg(raw) : "out of memory");
+    if (code == SQLITE_NOTADB || code == SQLITE_CORRUPT) {
+      throw NotAResultsDb(message);
+    }
+    throw std::runtime_error(message);
   };
   if (rc != SQLITE_OK) {
     fail("cannot open");
   }
   sqlite3_busy_timeout(raw, 5000);
-
-  std::vector<std::string> tables;
-  {
-    sqlite3_stmt* s = nullptr;
-    if (sqlite3_prepare_v2(raw,
-                           "SELECT name FROM sqlite_master WHERE type = 'table' AND name NOT "
-                           "LIKE 'sqlite_%' ORDER BY name",
-                           -1, &s, nullptr) != SQLITE_OK) {
-      fail("cannot list the tables");
-    }
-    Stmt guard(s);
-    while (sqlite3_step(s) == SQLITE_ROW) {
-      tables.emplace_back(reinterpret_cast<const char*>(sqlite3_column_text(s, 0)));
+  // Reading the schema is what finds a file that is not SQLite's: opening does not look.
+  sqlite3_stmt* s = nullptr;
+  if (sqlite3_prepare_v2(raw,
+                         "SELECT name FROM sqlite_master WHERE type = 'table' AND name NOT "
+                         "LIKE 'sqlite_%' ORDER BY name",
+                         -1, &s, nullptr) != SQLITE_OK) {
+    fail("cannot list the tables");
+  }
+  Stmt guard(s);
+  int step;
+  while ((step = sqlite3_step(s)) == SQLITE_ROW) {
+    tables.emplace_back(reinterpret_cast<const char*>(sqlite3_column_text(s, 0)));
+  }
+  if (step != SQLITE_DONE) {
+    fail("cannot list the tables");
+  }
+  std::string missing;
+  for (const char* t : kResultsTables) {
+    if (std::find(tables.begin(), tables.end(), t) == tables.end()) {
+      missing += (missing.empty() ? "" : ", ") + std::string(t);
     }
   }
+  if (!missing.empty()) {
+    throw NotAResultsDb(
+        db_path + ": not a results database (" +
+        (tables.empty() ? std::string("it holds no tables") : "it lacks the tables " + missing) +
+        ")");
+  }
+  return db;
+}
+
+} // namespace
+
+void check_results_db(const std::string& db_path) {
+  std::vector<std::string> tables;
+  open_results_db(db_path, tables);
+}
+
+std::vector<ExportedTable> export_csv(const std::string& db_path, const std::string& out_dir) {
+  std::vector<std::string> tables;
+  const Db db = open_results_db(db_path, tables);
+  sqlite3* raw = db.get();
+  const auto fail = [&](const std::string& what) {
+    throw std::runtime_error(db_path + ": " + what + ": " + sqlite3_errmsg(raw));
+  };
 
   std::error_code ec;
   std::filesystem::create_directories(out_dir, ec);

@@ -3,6 +3,7 @@
 // names first. Integers as integers, REALs in the shortest form that reads back to the same
 // double, text quoted (RFC 4180) when it holds a comma, a quote or a line break, NULL as empty.
 #include <cstdint>
+#include <stdexcept>
 #include <string>
 #include <utility>
 #include <vector>
@@ -14,7 +15,20 @@ struct ExportedTable {
   std::uint64_t rows = 0; // data rows, the header not counted
 };
 
-// Opens `db_path` read-only. Throws std::runtime_error naming the file and the cause.
+// `db_path` is not a results database: missing, not an SQLite file ("file is not a database", as
+// sqlite3 says), damaged, or an SQLite database without a results database's tables (an empty
+// file is an empty SQLite database, but no results). Bad input: the commands exit with status 2.
+class NotAResultsDb : public std::runtime_error {
+public:
+  using std::runtime_error::runtime_error;
+};
+
+// Opens `db_path` read-only and checks that it is a results database; throws NotAResultsDb
+// naming the file and what is wrong, std::runtime_error for any other failure to read it.
+void check_results_db(const std::string& db_path);
+
+// Opens `db_path` read-only, checked as check_results_db() does. Throws std::runtime_error
+// (NotAResultsDb for what check_results_db refuses) naming the file and the cause.
 std::vector<ExportedTable> export_csv(const std::string& db_path, const std::string& out_dir);
 
 } // namespace adea::results

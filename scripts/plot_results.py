@@ -22,6 +22,7 @@ import os
 import random
 import sqlite3
 import sys
+import urllib.parse
 
 try:
     import matplotlib
@@ -217,8 +218,13 @@ def main():
     if len(sys.argv) != 3:
         print(__doc__.split("\n\n")[1], file=sys.stderr)
         return 2
-    db = sqlite3.connect("file:%s?mode=ro" % sys.argv[1], uri=True)
-    runs, best, times = load(db)
+    # A URI, for mode=ro; the path percent-encoded, so that "?" or "#" in it stays in the path.
+    uri = "file:%s?mode=ro" % urllib.parse.quote(os.path.abspath(sys.argv[1]))
+    try:
+        runs, best, times = load(sqlite3.connect(uri, uri=True))
+    except sqlite3.Error as e:
+        print("plot_results.py: %s: %s" % (sys.argv[1], e), file=sys.stderr)
+        return 1
     if not runs:
         print("plot_results.py: %s has no finished runs (status 'done')" % sys.argv[1],
               file=sys.stderr)

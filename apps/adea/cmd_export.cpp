@@ -14,8 +14,13 @@ int run(const cli::ParsedOptions& options) {
   const std::string dir = options.positional(0);
   const std::string to = options.get("to").value_or("");
   const std::string out = to.empty() ? (std::filesystem::path(dir) / "csv").string() : to;
-  const auto tables = results::export_csv(
-      (std::filesystem::path(dir) / results::ResultsDb::kFileName).string(), out);
+  std::vector<results::ExportedTable> tables;
+  try {
+    tables = results::export_csv(
+        (std::filesystem::path(dir) / results::ResultsDb::kFileName).string(), out);
+  } catch (const results::NotAResultsDb& e) {
+    throw cli::UsageError(e.what());
+  }
   for (const auto& t : tables) {
     std::printf("%-12s %10llu rows  %s\n", t.table.c_str(), static_cast<unsigned long long>(t.rows),
                 t.file.c_str());

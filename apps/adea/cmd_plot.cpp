@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "apps/adea/commands.hpp"
+#include "results/csv_export.hpp"
 #include "results/results_db.hpp"
 
 namespace adea::app {
@@ -88,9 +89,10 @@ int run(const cli::ParsedOptions& options) {
   const std::string to = options.get("to").value_or("");
   const std::string out = to.empty() ? (fs::path(dir) / "figures").string() : to;
   const fs::path db = fs::path(dir) / results::ResultsDb::kFileName;
-  if (!fs::is_regular_file(db)) {
-    throw cli::UsageError(db.string() + ": no such file (run `adea experiment FILE --out " + dir +
-                          "` first)");
+  try { // before python3: what is not a results database gets SQLite's word, not a traceback
+    results::check_results_db(db.string());
+  } catch (const results::NotAResultsDb& e) {
+    throw cli::UsageError(e.what());
   }
   // The python3 on PATH first (a user's environment), then Debian's, where python3-matplotlib
   // installs (a pyenv or venv python3 on PATH does not see it).

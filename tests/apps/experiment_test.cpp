@@ -374,7 +374,7 @@ TEST_F(ExperimentTest, ExportWritesEveryTableWithItsRows) {
     }
     EXPECT_EQ(records, db.count(std::string("SELECT COUNT(*) FROM ") + t)) << t;
   }
-  EXPECT_EQ(adea("export " + out("none")).status, 1);
+  EXPECT_EQ(adea("export " + out("none")).status, 2); // bad input: no results database there
 }
 
 } // namespace
