@@ -1,9 +1,10 @@
 # results/: what a run leaves behind. The results database (SQLite: schema, transactions, the
 # experiment's runs table), its background writer, the recorder actor every report goes through,
-# and the CSV export.
+# the CSV export, and the ownership of output folders (their lock, what they may hold).
 adea_add_library(adea_results
   csv_export.cpp
   db_writer.cpp
+  output_folder.cpp
   recorder.cpp
   results_db.cpp
   results_db_runs.cpp)

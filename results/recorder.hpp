@@ -4,6 +4,12 @@
 // generation it had written (and the receptions and injections up to it). With
 // write_in_background the writes go through a DbWriter, on a thread of its own; once every robot
 // has finished, the recorder waits for them before it asks the run to stop.
+//
+// Resuming by replay (adea swarm under the virtual clock, a pure function of (config, seed)): the
+// run is computed again from its start, and the recorder skips the writes the database already
+// holds, checking each against the row that is there, then writes on from where the killed run
+// stopped. What a killed run committed is always a prefix of the run's writes that ends with a
+// generation (a commit follows each), so the rows to skip are the database's row counts.
 #include <functional>
 #include <memory>
 #include <utility>
@@ -16,12 +22,24 @@
 
 namespace adea::results {
 
+// The rows a killed attempt of the run committed (Recorded::rows).
+struct ResumeSkip {
+  std::uint64_t generations = 0, receptions = 0, injections = 0;
+  // Every generation of the run is among them: the receptions and injections that come after the
+  // last one may be in the database too (its final commit happened) or not (it was killed first).
+  bool all_generations = false;
+};
+
 struct RecorderConfig {
   std::shared_ptr<ResultsDb> db; // may be empty: then only the callbacks see the reports
   std::uint32_t run = 0;
   std::uint32_t robots = 0; // when all of them have finished, the run is asked to stop
   std::function<void(const proto::GenerationReport&)> on_generation;
   bool write_in_background = false; // db's writes on a thread of their own (DbWriter)
+  ResumeSkip skip{};                // resume by replay: the writes already in db
+  // Added to every time recorded (adea-robot's resume: a new process's clock starts at 0, and the
+  // run's times go on from the last one recorded).
+  double time_offset_s = 0.0;
 };
 
 class Recorder : public runtime::Actor {
@@ -42,9 +60,17 @@ private:
     }
   }
 
+  // Replaying: skipping the writes of config_.skip, then, if every generation of the run was
+  // among them, the rows after the last one that the database may hold too.
+  enum class Mode { writing, skipping, skipping_trailing };
+  void skipped_generation();
+  [[noreturn]] void replay_differs(const std::string& what) const;
+
   RecorderConfig config_;
   std::unique_ptr<DbWriter> writer_;
   std::uint32_t finished_ = 0;
+  Mode mode_ = Mode::writing;
+  std::uint64_t skipped_generations_ = 0, skipped_receptions_ = 0, skipped_injections_ = 0;
 };
 
 } // namespace adea::results

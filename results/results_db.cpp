@@ -1,5 +1,6 @@
 #include "results/results_db.hpp"
 
+#include <cstdlib>
 #include <filesystem>
 #include <stdexcept>
 #include <system_error>
@@ -87,12 +88,33 @@ std::string format_genome(const proto::GenomeMsg& genome) {
   return sim::format_genome({genome.genes().data(), static_cast<std::size_t>(genome.genes_size())});
 }
 
+std::optional<sim::Genome> parse_genome(const std::string& text) {
+  sim::Genome g{};
+  const char* at = text.c_str();
+  for (std::size_t i = 0; i < g.size(); ++i) {
+    if (i > 0 && *at++ != ',') {
+      return std::nullopt;
+    }
+    char* end = nullptr;
+    g[i] = std::strtof(at, &end);
+    if (end == at) {
+      return std::nullopt;
+    }
+    at = end;
+  }
+  if (*at != '\0') {
+    return std::nullopt;
+  }
+  return g;
+}
+
 struct ResultsDb::Statements {
   Stmt begin, commit, rollback;
   Stmt savepoint, release, rollback_to;
   Stmt meta, generation, evaluation, reception, injection;
   Stmt last_generations;
   Stmt delete_run[std::size(kRunTables)];
+  Stmt has_generation, has_evaluation, count_evaluations, has_reception, has_injection;
 };
 
 ResultsDb::ResultsDb(std::string path, sqlite3* db) : path_(std::move(path)), db_(db) {}
@@ -244,6 +266,22 @@ ResultsDb ResultsDb::open(const std::string& dir) {
   for (std::size_t i = 0; i < std::size(kRunTables); ++i) {
     prep(st.delete_run[i], std::string("DELETE FROM ") + kRunTables[i] + " WHERE run = ?1");
   }
+  // The inserts' parameters, as conditions: a row is there exactly when all are equal.
+  prep(st.has_generation,
+       "SELECT COUNT(*) FROM generations WHERE run = ?1 AND robot = ?2 AND generation = ?3 AND "
+       "best_utility = ?4 AND mean_utility = ?5 AND best_genome = ?6 AND t_start = ?7 AND "
+       "t_end = ?8 AND simulated_steps = ?9 AND aborted_evaluations = ?10");
+  prep(st.has_evaluation,
+       "SELECT COUNT(*) FROM evaluations WHERE run = ?1 AND robot = ?2 AND generation = ?3 AND "
+       "member = ?4 AND utility = ?5 AND steps_run = ?6 AND aborted = ?7 AND genome = ?8");
+  prep(st.count_evaluations,
+       "SELECT COUNT(*) FROM evaluations WHERE run = ?1 AND robot = ?2 AND generation = ?3");
+  prep(st.has_reception, "SELECT COUNT(*) FROM receptions WHERE rowid = ?7 AND run = ?1 AND "
+                         "t = ?2 AND sender = ?3 AND receiver = ?4 AND gene_index = ?5 AND "
+                         "value = ?6");
+  prep(st.has_injection, "SELECT COUNT(*) FROM injections WHERE rowid = ?9 AND run = ?1 AND "
+                         "t = ?2 AND robot = ?3 AND generation = ?4 AND genome = ?5 AND "
+                         "replaced_utility = ?6 AND replaced_member = ?7 AND genes_heard = ?8");
   return db;
 }
 
@@ -254,6 +292,64 @@ int run_stmt(sqlite3_stmt* s) {
   sqlite3_reset(s);
   sqlite3_clear_bindings(s);
   return rc;
+}
+
+// One row's values as the insert binds them (and the has_* queries, which take the same
+// parameters): text is bound SQLITE_STATIC, so it must outlive the statement's step.
+void bind_generation(sqlite3_stmt* s, std::uint32_t run, const proto::GenerationReport& report,
+                     const std::string& best, std::int64_t aborted) {
+  sqlite3_bind_int64(s, 1, run);
+  sqlite3_bind_int64(s, 2, report.robot());
+  sqlite3_bind_int64(s, 3, report.generation());
+  sqlite3_bind_double(s, 4, static_cast<double>(report.best_utility()));
+  sqlite3_bind_double(s, 5, static_cast<double>(report.mean_utility()));
+  sqlite3_bind_text(s, 6, best.data(), static_cast<int>(best.size()), SQLITE_STATIC);
+  sqlite3_bind_double(s, 7, report.t_start_s());
+  sqlite3_bind_double(s, 8, report.t_end_s());
+  sqlite3_bind_int64(s, 9, i64(report.simulated_steps()));
+  sqlite3_bind_int64(s, 10, aborted);
+}
+
+void bind_evaluation(sqlite3_stmt* e, std::uint32_t run, const proto::GenerationReport& report,
+                     int i, const std::string& genome) {
+  const auto& o = report.outcomes(i);
+  sqlite3_bind_int64(e, 1, run);
+  sqlite3_bind_int64(e, 2, report.robot());
+  sqlite3_bind_int64(e, 3, report.generation());
+  sqlite3_bind_int64(e, 4, i);
+  sqlite3_bind_double(e, 5, static_cast<double>(o.utility()));
+  sqlite3_bind_int64(e, 6, o.steps_run());
+  sqlite3_bind_int64(e, 7, o.aborted() ? 1 : 0);
+  sqlite3_bind_text(e, 8, genome.data(), static_cast<int>(genome.size()), SQLITE_STATIC);
+}
+
+void bind_reception(sqlite3_stmt* s, std::uint32_t run, const proto::Reception& r) {
+  sqlite3_bind_int64(s, 1, run);
+  sqlite3_bind_double(s, 2, r.t_s());
+  sqlite3_bind_int64(s, 3, r.sender());
+  sqlite3_bind_int64(s, 4, r.receiver());
+  sqlite3_bind_int64(s, 5, r.gene_index());
+  sqlite3_bind_double(s, 6, static_cast<double>(r.value()));
+}
+
+void bind_injection(sqlite3_stmt* s, std::uint32_t run, const proto::Injection& in,
+                    const std::string& genome) {
+  sqlite3_bind_int64(s, 1, run);
+  sqlite3_bind_double(s, 2, in.t_s());
+  sqlite3_bind_int64(s, 3, in.robot());
+  sqlite3_bind_int64(s, 4, in.generation());
+  sqlite3_bind_text(s, 5, genome.data(), static_cast<int>(genome.size()), SQLITE_STATIC);
+  sqlite3_bind_double(s, 6, static_cast<double>(in.replaced_utility()));
+  sqlite3_bind_int64(s, 7, in.replaced_index());
+  sqlite3_bind_int64(s, 8, in.genes_heard());
+}
+
+std::int64_t aborted_count(const proto::GenerationReport& report) {
+  std::int64_t aborted = 0;
+  for (const auto& o : report.outcomes()) {
+    aborted += o.aborted() ? 1 : 0;
+  }
+  return aborted;
 }
 } // namespace
 
@@ -314,16 +410,7 @@ void ResultsDb::add_generation(std::uint32_t run, const proto::GenerationReport&
   try {
     auto* s = st_->generation.get();
     const std::string best = format_genome(report.best_genome());
-    sqlite3_bind_int64(s, 1, run);
-    sqlite3_bind_int64(s, 2, report.robot());
-    sqlite3_bind_int64(s, 3, report.generation());
-    sqlite3_bind_double(s, 4, static_cast<double>(report.best_utility()));
-    sqlite3_bind_double(s, 5, static_cast<double>(report.mean_utility()));
-    sqlite3_bind_text(s, 6, best.data(), static_cast<int>(best.size()), SQLITE_STATIC);
-    sqlite3_bind_double(s, 7, report.t_start_s());
-    sqlite3_bind_double(s, 8, report.t_end_s());
-    sqlite3_bind_int64(s, 9, i64(report.simulated_steps()));
-    sqlite3_bind_int64(s, 10, aborted);
+    bind_generation(s, run, report, best, aborted);
     if (run_stmt(s) != SQLITE_DONE) {
       fail("cannot record generation " + std::to_string(report.generation()) + " of robot " +
            std::to_string(report.robot()) + " (run " + std::to_string(run) + ")");
@@ -331,16 +418,8 @@ void ResultsDb::add_generation(std::uint32_t run, const proto::GenerationReport&
 
     auto* e = st_->evaluation.get();
     for (int i = 0; i < n; ++i) {
-      const auto& o = report.outcomes(i);
       const std::string genome = format_genome(report.genomes(i));
-      sqlite3_bind_int64(e, 1, run);
-      sqlite3_bind_int64(e, 2, report.robot());
-      sqlite3_bind_int64(e, 3, report.generation());
-      sqlite3_bind_int64(e, 4, i);
-      sqlite3_bind_double(e, 5, static_cast<double>(o.utility()));
-      sqlite3_bind_int64(e, 6, o.steps_run());
-      sqlite3_bind_int64(e, 7, o.aborted() ? 1 : 0);
-      sqlite3_bind_text(e, 8, genome.data(), static_cast<int>(genome.size()), SQLITE_STATIC);
+      bind_evaluation(e, run, report, i, genome);
       if (run_stmt(e) != SQLITE_DONE) {
         fail("cannot record evaluation " + std::to_string(i) + " of generation " +
              std::to_string(report.generation()) + " of robot " + std::to_string(report.robot()));
@@ -357,12 +436,7 @@ void ResultsDb::add_generation(std::uint32_t run, const proto::GenerationReport&
 void ResultsDb::add_reception(std::uint32_t run, const proto::Reception& r) {
   begin();
   auto* s = st_->reception.get();
-  sqlite3_bind_int64(s, 1, run);
-  sqlite3_bind_double(s, 2, r.t_s());
-  sqlite3_bind_int64(s, 3, r.sender());
-  sqlite3_bind_int64(s, 4, r.receiver());
-  sqlite3_bind_int64(s, 5, r.gene_index());
-  sqlite3_bind_double(s, 6, static_cast<double>(r.value()));
+  bind_reception(s, run, r);
   check(run_stmt(s), "cannot record a reception");
 }
 
@@ -370,15 +444,58 @@ void ResultsDb::add_injection(std::uint32_t run, const proto::Injection& in) {
   begin();
   auto* s = st_->injection.get();
   const std::string genome = format_genome(in.genome());
-  sqlite3_bind_int64(s, 1, run);
-  sqlite3_bind_double(s, 2, in.t_s());
-  sqlite3_bind_int64(s, 3, in.robot());
-  sqlite3_bind_int64(s, 4, in.generation());
-  sqlite3_bind_text(s, 5, genome.data(), static_cast<int>(genome.size()), SQLITE_STATIC);
-  sqlite3_bind_double(s, 6, static_cast<double>(in.replaced_utility()));
-  sqlite3_bind_int64(s, 7, in.replaced_index());
-  sqlite3_bind_int64(s, 8, in.genes_heard());
+  bind_injection(s, run, in, genome);
   check(run_stmt(s), "cannot record an injection");
+}
+
+std::int64_t ResultsDb::count(sqlite3_stmt* s, const char* what) const {
+  const int rc = sqlite3_step(s);
+  const std::int64_t n = rc == SQLITE_ROW ? sqlite3_column_int64(s, 0) : -1;
+  sqlite3_reset(s);
+  sqlite3_clear_bindings(s);
+  check(rc, what);
+  return n;
+}
+
+bool ResultsDb::has_generation(std::uint32_t run, const proto::GenerationReport& report) const {
+  const std::string best = format_genome(report.best_genome());
+  bind_generation(st_->has_generation.get(), run, report, best, aborted_count(report));
+  if (count(st_->has_generation.get(), "cannot read a generation") != 1) {
+    return false;
+  }
+  auto* n = st_->count_evaluations.get();
+  sqlite3_bind_int64(n, 1, run);
+  sqlite3_bind_int64(n, 2, report.robot());
+  sqlite3_bind_int64(n, 3, report.generation());
+  if (count(n, "cannot count evaluations") != report.outcomes_size() ||
+      report.genomes_size() != report.outcomes_size()) {
+    return false;
+  }
+  for (int i = 0; i < report.outcomes_size(); ++i) {
+    const std::string genome = format_genome(report.genomes(i));
+    bind_evaluation(st_->has_evaluation.get(), run, report, i, genome);
+    if (count(st_->has_evaluation.get(), "cannot read an evaluation") != 1) {
+      return false;
+    }
+  }
+  return true;
+}
+
+bool ResultsDb::has_reception(std::uint32_t run, std::uint64_t nth,
+                              const proto::Reception& r) const {
+  auto* s = st_->has_reception.get();
+  bind_reception(s, run, r);
+  sqlite3_bind_int64(s, 7, i64(nth + 1));
+  return count(s, "cannot read a reception") == 1;
+}
+
+bool ResultsDb::has_injection(std::uint32_t run, std::uint64_t nth,
+                              const proto::Injection& in) const {
+  auto* s = st_->has_injection.get();
+  const std::string genome = format_genome(in.genome());
+  bind_injection(s, run, in, genome);
+  sqlite3_bind_int64(s, 9, i64(nth + 1));
+  return count(s, "cannot read an injection") == 1;
 }
 
 std::map<std::uint32_t, std::uint32_t> ResultsDb::last_generations(std::uint32_t run) const {

@@ -40,6 +40,7 @@
 
 #include "adea/evolution.pb.h"
 #include "adea/records.pb.h"
+#include "sim/controller.hpp"
 
 struct sqlite3;
 struct sqlite3_stmt;
@@ -48,11 +49,16 @@ namespace adea::results {
 
 // "0.5,-0.25,..." : %.9g per gene, as `adea evaluate --genome` reads it.
 std::string format_genome(const proto::GenomeMsg& genome);
+// The inverse, exact for what format_genome wrote; nullopt unless it is kGenomeLength numbers.
+std::optional<sim::Genome> parse_genome(const std::string& text);
 
 class ResultsDb {
 public:
   static constexpr int kSchemaVersion = 1;
   static constexpr const char* kFileName = "results.sqlite";
+  // Every table of the schema.
+  static constexpr const char* kTables[] = {"meta",       "generations", "evaluations",
+                                            "receptions", "injections",  "runs"};
 
   // Creates or opens DIR/results.sqlite, creating DIR (and its parents) if missing and the
   // tables and indices if missing; an existing database is appended to. Throws
@@ -83,6 +89,29 @@ public:
   // Deletes every row of that run from the swarm tables (not runs), in the pending transaction.
   void delete_run(std::uint32_t run);
 
+  // For a resume that replays the run (adea swarm): whether the rows add_generation (or
+  // add_reception, add_injection) would write are there, every value equal. `nth` is the
+  // reception's (injection's) place among the recorded ones, from 0: its rowid - 1, as these
+  // tables of a swarm's database are only appended to.
+  bool has_generation(std::uint32_t run, const proto::GenerationReport& report) const;
+  bool has_reception(std::uint32_t run, std::uint64_t nth, const proto::Reception& r) const;
+  bool has_injection(std::uint32_t run, std::uint64_t nth, const proto::Injection& i) const;
+
+  // For adea-robot's resume (results_db_runs.cpp): the last generation of `robot` recorded for
+  // `run`, its members in order, and the genome collected for the next generation if its
+  // injection is recorded too; nullopt if none is recorded. Throws std::runtime_error if a
+  // genome does not parse.
+  struct RecordedGeneration {
+    std::uint32_t generation = 0;
+    std::vector<sim::Genome> genomes; // by member
+    std::vector<float> utilities;     // by member
+    std::optional<sim::Genome> injected;
+    std::optional<std::uint32_t> injected_member; // where it was put (replaced_member)
+  };
+  std::optional<RecordedGeneration> last_generation(std::uint32_t run, std::uint32_t robot) const;
+  // The latest instant recorded for `run` in generations, receptions and injections (0: none).
+  double last_time_s(std::uint32_t run) const;
+
   // --- The experiment's runs table (results_db_runs.cpp) ---
   struct RunRow {
     std::uint32_t run = 0, point = 0, replicate = 0, group_size = 0;
@@ -108,6 +137,8 @@ private:
   ResultsDb(std::string path, sqlite3* db);
 
   void begin(); // opens the transaction if none is pending
+  // Steps a bound SELECT COUNT(*) and resets it.
+  std::int64_t count(sqlite3_stmt* s, const char* what) const;
   [[noreturn]] void fail(const std::string& what) const;
   void check(int rc, const char* what) const; // throws unless rc is SQLITE_OK/ROW/DONE
   void exec(const char* sql);

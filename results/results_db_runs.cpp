@@ -1,5 +1,6 @@
-// ResultsDb's experiment side: the runs table, meta lookups and importing a finished run from a
-// run's own database. Rare operations, so each prepares its statement when called.
+// ResultsDb's rare operations, each preparing its statement when called: the experiment's side
+// (the runs table, meta lookups, importing a finished run from a run's own database) and what
+// adea-robot reads back to resume.
 #include <sqlite3.h>
 
 #include <stdexcept>
@@ -153,6 +154,74 @@ void ResultsDb::import_run(const std::string& source_path, std::uint32_t run) {
     throw;
   }
   exec("DETACH DATABASE part");
+}
+
+std::optional<ResultsDb::RecordedGeneration> ResultsDb::last_generation(std::uint32_t run,
+                                                                        std::uint32_t robot) const {
+  const auto prepare = [&](const char* sql) {
+    sqlite3_stmt* raw = nullptr;
+    check(sqlite3_prepare_v2(db_, sql, -1, &raw, nullptr), "cannot read the last generation");
+    sqlite3_bind_int64(raw, 1, run);
+    sqlite3_bind_int64(raw, 2, robot);
+    return Stmt(raw);
+  };
+  const auto genome = [&](sqlite3_stmt* s, int column, const std::string& where) {
+    const auto g = parse_genome(column_text(s, column));
+    if (!g) {
+      fail("the genome of " + where + " does not parse");
+    }
+    return *g;
+  };
+  const Stmt last =
+      prepare("SELECT MAX(generation) FROM generations WHERE run = ?1 AND robot = ?2");
+  check(sqlite3_step(last.get()), "cannot read the last generation");
+  if (sqlite3_column_type(last.get(), 0) == SQLITE_NULL) {
+    return std::nullopt;
+  }
+  RecordedGeneration out;
+  out.generation = static_cast<std::uint32_t>(sqlite3_column_int64(last.get(), 0));
+  const std::string g = std::to_string(out.generation);
+
+  const Stmt members = prepare("SELECT member, utility, genome FROM evaluations WHERE run = ?1 "
+                               "AND robot = ?2 AND generation = ?3 ORDER BY member");
+  sqlite3_bind_int64(members.get(), 3, out.generation);
+  int rc;
+  while ((rc = sqlite3_step(members.get())) == SQLITE_ROW) {
+    const auto member = sqlite3_column_int64(members.get(), 0);
+    if (member != static_cast<std::int64_t>(out.genomes.size())) {
+      fail("generation " + g + " of robot " + std::to_string(robot) + " lacks member " +
+           std::to_string(out.genomes.size()));
+    }
+    out.utilities.push_back(static_cast<float>(sqlite3_column_double(members.get(), 1)));
+    out.genomes.push_back(genome(members.get(), 2, "member " + std::to_string(member)));
+  }
+  check(rc, "cannot read the last generation");
+
+  const Stmt injection = prepare("SELECT genome, replaced_member FROM injections WHERE run = ?1 "
+                                 "AND robot = ?2 AND generation = ?3 ORDER BY rowid DESC LIMIT 1");
+  sqlite3_bind_int64(injection.get(), 3, out.generation + 1);
+  rc = sqlite3_step(injection.get());
+  check(rc, "cannot read the last injection");
+  if (rc == SQLITE_ROW) {
+    out.injected = genome(injection.get(), 0,
+                          "the injection into generation " + std::to_string(out.generation + 1));
+    out.injected_member = static_cast<std::uint32_t>(sqlite3_column_int64(injection.get(), 1));
+  }
+  return out;
+}
+
+double ResultsDb::last_time_s(std::uint32_t run) const {
+  sqlite3_stmt* raw = nullptr;
+  check(sqlite3_prepare_v2(db_,
+                           "SELECT MAX(t) FROM (SELECT MAX(t_end) AS t FROM generations WHERE "
+                           "run = ?1 UNION ALL SELECT MAX(t) FROM receptions WHERE run = ?1 "
+                           "UNION ALL SELECT MAX(t) FROM injections WHERE run = ?1)",
+                           -1, &raw, nullptr),
+        "cannot read the last instant");
+  Stmt s(raw);
+  sqlite3_bind_int64(raw, 1, run);
+  check(sqlite3_step(raw), "cannot read the last instant");
+  return sqlite3_column_double(raw, 0); // NULL (nothing recorded) reads as 0
 }
 
 } // namespace adea::results

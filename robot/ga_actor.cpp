@@ -11,8 +11,16 @@ namespace adea::robot {
 GaActor::GaActor(GaActorConfig config) : config_(std::move(config)) {
   sim::Rng rng(sim::derive_seed(config_.seed, config_.robot, sim::StreamPurpose::ga_init));
   population_ = sim::initial_population(config_.params, rng);
-  on<proto::StartEvolution>(
-      [this](proto::StartEvolution&&, runtime::Context& ctx) { start_generation(ctx); });
+  on<proto::StartEvolution>([this](proto::StartEvolution&&, runtime::Context& ctx) {
+    if (!config_.resume) {
+      start_generation(ctx);
+      return;
+    }
+    GaResume& r = *config_.resume;
+    population_ = std::move(r.population);
+    generation_ = r.generation;
+    select_next(r.utilities, sim::rank_by_utility(r.utilities).at(0), r.injected, ctx);
+  });
   on<proto::GenerationEvaluated>([this](proto::GenerationEvaluated&& m, runtime::Context& ctx) {
     generation_evaluated(std::move(m), ctx);
   });
@@ -58,12 +66,22 @@ void GaActor::generation_evaluated(proto::GenerationEvaluated&& result, runtime:
     ctx.send(config_.observer, std::move(report));
   }
 
-  instantiate(population_[order[0]], ctx);
+  select_next(utilities, order[0], std::nullopt, ctx);
+}
+
+void GaActor::select_next(const std::vector<float>& utilities, std::uint32_t best,
+                          const std::optional<sim::Genome>& injected, runtime::Context& ctx) {
+  instantiate(population_[best], ctx);
 
   sim::Rng rng(
       sim::derive_seed(config_.seed, config_.robot, sim::StreamPurpose::ga_mutation, generation_));
   next_ = sim::select_and_mutate(config_.params, population_, utilities, rng);
   const bool last = config_.generations != 0 && generation_ + 1 >= config_.generations;
+  if (injected && !last) { // resumed: this generation's collection is already recorded
+    sim::inject(next_, *injected);
+    begin_next_generation(ctx);
+    return;
+  }
   if (!config_.ir_transceiver || last) {
     begin_next_generation(ctx);
     return;

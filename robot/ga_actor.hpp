@@ -5,6 +5,7 @@
 // (swarm) injects the genome collected by infra-red before evaluating the next generation.
 #include <cstdint>
 #include <optional>
+#include <vector>
 
 #include "adea/evolution.pb.h"
 #include "adea/robot.pb.h"
@@ -12,6 +13,17 @@
 #include "sim/genetic_algorithm.hpp"
 
 namespace adea::robot {
+
+// Where a resumed robot (adea-robot on its own database) goes on from: the last generation
+// recorded, with its utilities, and the genome recorded as injected into the next one, if any.
+// Evolution then starts where that generation's evaluation ended: instantiate its best, select
+// and mutate (the seeded stream of that generation), inject, evaluate generation + 1.
+struct GaResume {
+  std::uint32_t generation = 0;
+  sim::Population population;
+  std::vector<float> utilities;
+  std::optional<sim::Genome> injected;
+};
 
 struct GaActorConfig {
   std::uint32_t robot = 0;
@@ -24,6 +36,7 @@ struct GaActorConfig {
   // Empty for a robot evolving alone.
   runtime::ActorRef spi_driver;
   runtime::ActorRef ir_transceiver;
+  std::optional<GaResume> resume{}; // empty: start from the initial population
 };
 
 class GaActor : public runtime::Actor {
@@ -33,6 +46,9 @@ public:
 private:
   void start_generation(runtime::Context& ctx);
   void generation_evaluated(proto::GenerationEvaluated&& result, runtime::Context& ctx);
+  // After generation_'s evaluation: instantiate the best, select and mutate, inject.
+  void select_next(const std::vector<float>& utilities, std::uint32_t best,
+                   const std::optional<sim::Genome>& injected, runtime::Context& ctx);
   void instantiate(const sim::Genome& best, runtime::Context& ctx);
   void upload_collected(const proto::CollectedGenome& collected, runtime::Context& ctx);
   void begin_next_generation(runtime::Context& ctx);

@@ -25,7 +25,7 @@ RobotGroup spawn_robot_group(runtime::Runtime& rt, const RobotGroupConfig& c) {
   });
   g.ga = rt.spawn(id + "ga", [c, pool = g.sim_pool, spi = g.spi_driver, ir = g.ir_transceiver] {
     return std::make_unique<GaActor>(
-        GaActorConfig{c.robot, c.seed, c.ga, c.generations, pool, c.recorder, spi, ir});
+        GaActorConfig{c.robot, c.seed, c.ga, c.generations, pool, c.recorder, spi, ir, c.resume});
   });
   return g;
 }

@@ -3,10 +3,12 @@
 // wired to a SpiBus and an IrLink: the one assembly shared by the in-process swarm (virtual
 // backends bound to the WorldActor) and `adea-robot` (spidev or TCP backends). Knows no world.
 #include <memory>
+#include <optional>
 #include <string>
 
 #include "hal/ir_link.hpp"
 #include "hal/spi_bus.hpp"
+#include "robot/ga_actor.hpp"
 #include "runtime/runtime.hpp"
 #include "sim/genetic_algorithm.hpp"
 #include "sim/model.hpp"
@@ -29,7 +31,8 @@ struct RobotGroupConfig {
   int max_wheel_speed_steps_s = 1000;
   runtime::Duration tick = std::chrono::milliseconds(40);         // the SPI cycle
   runtime::Duration gene_period = std::chrono::milliseconds(124); // one gene on IR every...
-  runtime::ActorRef recorder; // generations, receptions, injections, EvolutionFinished
+  runtime::ActorRef recorder;       // generations, receptions, injections, EvolutionFinished
+  std::optional<GaResume> resume{}; // adea-robot on its own database: where its GA goes on from
 };
 
 struct RobotGroup {

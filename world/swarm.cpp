@@ -3,8 +3,10 @@
 #include <google/protobuf/text_format.h>
 
 #include <chrono>
+#include <optional>
 
 #include "hal/virtual_port.hpp"
+#include "results/output_folder.hpp"
 #include "results/recorder.hpp"
 #include "robot/robot_group.hpp"
 #include "sim/config_error.hpp"
@@ -15,17 +17,47 @@ namespace adea::world {
 
 namespace {
 
-void record_meta(results::ResultsDb& db, const SwarmOptions& o) {
+// Only what determines the results: no thread count, no wall time, so that the same
+// (config, seed) gives the same database at any --threads. Also what makes a run itself: a folder
+// is resumed only if all of it is equal.
+results::Meta swarm_meta(const SwarmOptions& o) {
   std::string config_text;
   google::protobuf::TextFormat::PrintToString(o.config, &config_text);
-  // Only what determines the results: no thread count, no wall time, so that the same
-  // (config, seed) gives the same database at any --threads.
-  db.set_meta("config", config_text);
-  db.set_meta("seed", std::to_string(o.seed));
-  db.set_meta("robots", std::to_string(o.robots));
-  db.set_meta("generations", std::to_string(o.generations));
-  db.set_meta("clock", o.clock == runtime::ClockKind::virtual_time ? "virtual" : "real");
-  db.commit();
+  return {{"config", config_text},
+          {"seed", std::to_string(o.seed)},
+          {"robots", std::to_string(o.robots)},
+          {"generations", std::to_string(o.generations)},
+          {"clock", o.clock == runtime::ClockKind::virtual_time ? "virtual" : "real"}};
+}
+
+// Claims o.out_dir; what the recorder must skip if it holds this run unfinished.
+results::ResumeSkip claim_output(results::FolderClaim& claim, const SwarmOptions& o,
+                                 const results::Meta& meta, SwarmSummary& summary) {
+  results::ResumeSkip skip;
+  if (!claim.require_same_run("robots", meta)) {
+    return skip;
+  }
+  const auto& rec = claim.recorded();
+  skip.generations = rec.row_count("generations");
+  skip.receptions = rec.row_count("receptions");
+  skip.injections = rec.row_count("injections");
+  const std::uint64_t total = static_cast<std::uint64_t>(o.robots) * o.generations;
+  if (skip.generations > total || (skip.generations == 0 && skip.receptions + skip.injections)) {
+    claim.refuse(claim.database_path() + " holds " + std::to_string(skip.generations) +
+                 " generations of a run of " + std::to_string(total) +
+                 ", with receptions or injections: not as adea leaves a folder");
+  }
+  skip.all_generations = skip.generations == total;
+  // Finished, unless its lock file says its process never ended: killed after its last
+  // generation, it may lack the receptions its final commit would have written.
+  summary.already_complete = skip.all_generations && !claim.lock().found_unended();
+  if (!summary.already_complete && o.clock != runtime::ClockKind::virtual_time) {
+    claim.refuse(claim.database_path() + " holds this --clock real run unfinished, which cannot "
+                                         "be resumed: on the real clock a run is not a function "
+                                         "of its seed. Give another folder");
+  }
+  summary.resumed_generations = skip.generations;
+  return skip;
 }
 
 } // namespace
@@ -38,10 +70,24 @@ SwarmSummary run_swarm(const SwarmOptions& o) {
   const sim::GaParams ga = sim::make_ga_params(o.config.ga());
   const sim::WorldParams world = sim::make_world_params(o.config.world(), model->sensor_table);
 
+  SwarmSummary summary;
+  std::optional<results::FolderClaim> claim; // held to the end of the run
+  results::ResumeSkip skip;
   std::shared_ptr<results::ResultsDb> db;
   if (!o.out_dir.empty()) {
+    claim.emplace(results::FolderClaim::claim(o.out_dir));
+    const results::Meta meta = swarm_meta(o);
+    skip = claim_output(*claim, o, meta, summary);
+    if (summary.already_complete) {
+      return summary;
+    }
     db = std::make_shared<results::ResultsDb>(results::ResultsDb::open(o.out_dir));
-    record_meta(*db, o);
+    if (!claim->recorded().holds_results()) {
+      for (const auto& [key, value] : meta) {
+        db->set_meta(key, value);
+      }
+      db->commit();
+    }
   }
 
   runtime::RuntimeOptions ro;
@@ -50,7 +96,6 @@ SwarmSummary run_swarm(const SwarmOptions& o) {
   runtime::Runtime rt(ro);
   const bool virtual_clock = o.clock == runtime::ClockKind::virtual_time;
 
-  SwarmSummary summary;
   const auto recorder = rt.spawn("recorder", [&] {
     return std::make_unique<results::Recorder>(results::RecorderConfig{
         db, o.run, o.robots,
@@ -63,7 +108,7 @@ SwarmSummary run_swarm(const SwarmOptions& o) {
           }
         },
         // With a second thread, SQLite works beside the event loop (DbWriter).
-        /*write_in_background=*/rt.threads() > 1});
+        /*write_in_background=*/rt.threads() > 1, skip});
   });
 
   std::vector<std::shared_ptr<hal::VirtualPort>> ports;

@@ -22,7 +22,7 @@ struct SwarmOptions {
   // the same nanosecond can (sim_pool.hpp): keep it the same at every --threads.
   int jobs_per_generation = 1;
   runtime::ClockKind clock = runtime::ClockKind::virtual_time;
-  std::string out_dir;   // empty: record nothing
+  std::string out_dir;   // empty: record nothing (no folder is claimed)
   std::uint32_t run = 0; // the `run` key of every row
   std::function<void(const proto::GenerationReport&)> on_generation;
 };
@@ -33,9 +33,14 @@ struct SwarmSummary {
   std::uint64_t simulated_steps = 0;
   double virtual_time_s = 0.0; // the run's end on its clock
   std::uint64_t genes_delivered = 0, genes_lost = 0, genes_unheard = 0;
+  // Resumed: the robot-generations out_dir already held (replayed, not written again).
+  std::uint64_t resumed_generations = 0;
+  bool already_complete = false; // out_dir held this whole run: nothing was run, nothing written
 };
 
-// Throws sim::ConfigError for a bad configuration, std::runtime_error for an unusable out_dir.
+// Throws sim::ConfigError for a bad configuration, results::FolderRefused for an out_dir that
+// cannot be used (nothing in it changed), std::runtime_error for failures while running (a
+// resumed run that computes other rows than the database's among them).
 SwarmSummary run_swarm(const SwarmOptions& options);
 
 } // namespace adea::world

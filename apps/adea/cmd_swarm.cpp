@@ -6,6 +6,7 @@
 
 #include "apps/adea/commands.hpp"
 #include "apps/cli/config_loader.hpp"
+#include "results/output_folder.hpp"
 #include "world/swarm.hpp"
 
 namespace adea::app {
@@ -34,6 +35,9 @@ int run(const cli::ParsedOptions& options) {
   if (!out) {
     throw cli::UsageError("--out DIR is required (results go to DIR/results.sqlite)");
   }
+  if (out->empty()) {
+    throw cli::UsageError("--out: an empty path names no folder");
+  }
   o.out_dir = *out;
 
   // Progress on a terminal only: a script reading stderr gets no carriage returns.
@@ -51,13 +55,29 @@ int run(const cli::ParsedOptions& options) {
                    static_cast<unsigned long long>(total), r.t_end_s(), wall);
     }
   };
-  const auto summary = world::run_swarm(o);
+  world::SwarmSummary summary;
+  try {
+    summary = world::run_swarm(o);
+  } catch (const results::FolderRefused& e) {
+    throw cli::UsageError(std::string("--out: ") + e.what());
+  }
+  if (summary.already_complete) {
+    std::printf("results           %s/results.sqlite already holds this whole run: nothing to do\n",
+                o.out_dir.c_str());
+    return 0;
+  }
   const double wall =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
   if (progress) {
     std::fprintf(stderr, "\n");
   }
   std::printf("robots            %u\n", o.robots);
+  if (summary.resumed_generations > 0) {
+    std::printf("resumed           %llu of %llu generations were recorded: computed again, "
+                "checked, not written again\n",
+                static_cast<unsigned long long>(summary.resumed_generations),
+                static_cast<unsigned long long>(total));
+  }
   std::printf("generations       %llu (all robots)\n",
               static_cast<unsigned long long>(summary.generations));
   std::printf("evaluations       %llu\n", static_cast<unsigned long long>(summary.evaluations));
@@ -84,12 +104,22 @@ const Command& swarm_command() {
        "simulation pool, SPI driver, IR transceiver) in a shared virtual world, sharing its best "
        "genome by infra-red. Writes DIR/results.sqlite (tables generations, evaluations, "
        "receptions, injections, meta; see the README). Under the virtual clock the same seed "
-       "gives the same database at any --threads.",
+       "gives the same database at any --threads. DIR is locked while the run goes (a second "
+       "run on it is refused, naming the first's pid) and must be new, empty, or hold this very "
+       "run: the same command again resumes a killed run, by computing it again from its start "
+       "(which costs the time to reach its last committed generation) and writing only what is "
+       "missing, so the database ends as an uninterrupted run's; a finished run is left as it "
+       "is. A DIR holding another run (its meta names another config, seed, robots, generations "
+       "or clock) or files adea did not make is refused, unchanged. A --clock real run cannot "
+       "be resumed.",
        {
            {"robots", "N", "robots in the arena", "4"},
            {"generations", "G", "generations every robot runs", "30"},
            {"seed", "S", "run seed: every random stream derives from it", "1"},
-           {"out", "DIR", "where results.sqlite is written (required)", ""},
+           {"out", "DIR",
+            "where results.sqlite is written (required; created if missing; other files in "
+            "DIR are left alone)",
+            ""},
            {"threads", "T",
             "threads at work (0: all hardware threads); under the virtual clock the event "
             "loop's thread is one of them and runs evaluations whenever it would wait for one; "

@@ -10,9 +10,10 @@
 #include <thread>
 #include <vector>
 
+#include "apps/cli/options.hpp"
+#include "results/output_folder.hpp"
 #include "results/results_db.hpp"
 #include "world/swarm.hpp"
-#include "apps/cli/options.hpp"
 
 namespace adea::experiment {
 
@@ -20,21 +21,27 @@ namespace {
 
 namespace fs = std::filesystem;
 
-// Records the plan, or checks that DIR already holds this very plan; returns the runs to do.
+// Refuses DIR unless it is new, empty, or holds this very experiment (meta 'experiment' equal),
+// before anything is written.
+void check_folder(results::FolderClaim& claim, const Plan& plan, const RunnerOptions& options) {
+  try {
+    const bool same = claim.require_same_run("experiment", {{"experiment", plan.canonical_text}});
+    // partial/ is this experiment's only if DIR holds it; remove_all must not take another's.
+    std::error_code ec;
+    if (!same && fs::exists(fs::symlink_status(fs::path(claim.dir()) / "partial", ec))) {
+      claim.refuse((fs::path(claim.dir()) / "partial").string() +
+                   " is there, but no experiment's results: it is not adea's; give another "
+                   "folder");
+    }
+  } catch (const results::FolderRefused& e) {
+    throw cli::UsageError(std::string(e.what()) + " (experiment file " + options.experiment_file +
+                          ")");
+  }
+}
+
+// Records the plan (DIR is new or holds this very plan: check_folder); returns the runs to do.
 std::deque<PlannedRun> prepare(results::ResultsDb& db, const Plan& plan,
                                const RunnerOptions& options) {
-  const auto recorded = db.meta("experiment");
-  if (recorded && *recorded != plan.canonical_text) {
-    throw cli::UsageError(
-        db.path() + " holds a different experiment than " + options.experiment_file +
-        " (meta 'experiment' differs; see `sqlite3 " + db.path() +
-        " \"SELECT value FROM meta WHERE key='experiment'\"`): resume only with the same file, "
-        "or give a new --out DIR");
-  }
-  if (!recorded && (db.count_rows("generations") > 0 || db.count_rows("runs") > 0)) {
-    throw cli::UsageError(db.path() + " holds results that are not an experiment's (no meta "
-                                      "'experiment'): give a new --out DIR");
-  }
   db.set_meta("experiment", plan.canonical_text);
   db.set_meta("experiment_file", options.experiment_file);
   db.set_meta("seed", std::to_string(plan.experiment.seed()));
@@ -66,6 +73,15 @@ std::deque<PlannedRun> prepare(results::ResultsDb& db, const Plan& plan,
 
 Progress run_experiment(const Plan& plan, const RunnerOptions& options) {
   const auto wall_start = std::chrono::steady_clock::now();
+  // Locked for the whole run: its partial folders are inside.
+  auto claim = [&] {
+    try {
+      return results::FolderClaim::claim(options.out_dir);
+    } catch (const results::FolderRefused& e) {
+      throw cli::UsageError(std::string("--out: ") + e.what());
+    }
+  }();
+  check_folder(claim, plan, options);
   auto db = results::ResultsDb::open(options.out_dir);
   std::deque<PlannedRun> todo = prepare(db, plan, options);
 

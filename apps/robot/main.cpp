@@ -5,16 +5,18 @@
 
 #include <cstdio>
 #include <exception>
+#include <optional>
 #include <string>
 #include <vector>
 
-#include "results/recorder.hpp"
-#include "results/results_db.hpp"
-#include "robot/robot_group.hpp"
 #include "apps/cli/config_loader.hpp"
 #include "apps/cli/options.hpp"
 #include "apps/cli/stop_signals.hpp"
 #include "apps/robot/robot_hal.hpp"
+#include "results/output_folder.hpp"
+#include "results/recorder.hpp"
+#include "results/results_db.hpp"
+#include "robot/robot_group.hpp"
 #include "sim/config_error.hpp"
 #include "sim/model.hpp"
 #include "sim/world_physics.hpp"
@@ -32,13 +34,18 @@ const cli::CommandSpec& spec() {
       {
           {"id", "K", "this robot's id (its random streams and its body in a world)", "0"},
           {"hal", "BACKEND", "spidev:/dev/spidevB.C (an e-puck) or tcp:HOST:PORT (adea world)", ""},
-          {"generations", "G", "generations to run, 0: until stopped", "0"},
+          {"generations", "G",
+           "generations to run, 0: until stopped (resumed: in all, those recorded included)", "0"},
           {"seed", "S", "run seed; the robot's streams derive from (seed, id)", "1"},
           {"sim-rate", "R",
            "pace the embedded simulator to R steps per wall second (sets "
            "ga.sim_rate_steps_per_s); without it, as fast as the CPU allows",
            ""},
-          {"out", "DIR", "record generations, receptions, injections in DIR/results.sqlite", ""},
+          {"out", "DIR",
+           "record generations, receptions, injections in DIR/results.sqlite; DIR is locked "
+           "while the robot runs and must be new, empty or this robot's (same id, seed, "
+           "config): then it resumes from the last recorded generation",
+           ""},
           {"threads", "T", "runtime threads (0: all hardware threads)", "0"},
           {"config", "FILE", "text-format adea.proto.Config (see proto/adea/config.proto)", ""},
           {"set", "PATH=VALUE", "override one config field, e.g. sim.evaluation_steps=500", "",
@@ -76,18 +83,22 @@ int run(const cli::ParsedOptions& options, StopSignals& signals) {
   const float gene_period_s = timing.ir_gene_period_s;
   const int max_speed = timing.max_wheel_speed_steps_s;
 
-  std::shared_ptr<results::ResultsDb> db;
+  std::optional<results::RobotFolder> folder; // locked while the robot runs; resumed if its own
   if (const auto out = options.get("out")) {
-    db = std::make_shared<results::ResultsDb>(results::ResultsDb::open(*out));
     std::string config_text;
     google::protobuf::TextFormat::PrintToString(config, &config_text);
-    db->set_meta("config", config_text);
-    db->set_meta("seed", std::to_string(seed));
-    db->set_meta("robot", std::to_string(id));
-    db->set_meta("hal", *hal_spec);
-    db->set_meta("clock", "real");
-    db->commit();
+    try {
+      folder.emplace(results::open_robot_folder(*out, id,
+                                                {{"config", config_text},
+                                                 {"seed", std::to_string(seed)},
+                                                 {"robot", std::to_string(id)},
+                                                 {"clock", "real"}},
+                                                {{"hal", *hal_spec}}, ga.population_size));
+    } catch (const results::FolderRefused& e) {
+      throw cli::UsageError(std::string("--out: ") + e.what());
+    }
   }
+  const auto db = folder ? folder->db : nullptr;
 
   app::RobotHal hal = app::open_robot_hal(*hal_spec, id);
 
@@ -97,14 +108,16 @@ int run(const cli::ParsedOptions& options, StopSignals& signals) {
   runtime::Runtime rt(ro);
   const bool quiet = options.has("quiet");
   const auto recorder = rt.spawn("recorder", [&] {
-    return std::make_unique<results::Recorder>(results::RecorderConfig{
-        db, 0, 1, [quiet](const proto::GenerationReport& r) {
-          if (!quiet) {
-            std::printf("generation %u best %.4f mean %.4f t %.2f s\n", r.generation(),
-                        r.best_utility(), r.mean_utility(), r.t_end_s());
-            std::fflush(stdout);
-          }
-        }});
+    results::RecorderConfig c{db, 0, 1, [quiet](const proto::GenerationReport& r) {
+                                if (!quiet) {
+                                  std::printf("generation %u best %.4f mean %.4f t %.2f s\n",
+                                              r.generation(), r.best_utility(), r.mean_utility(),
+                                              r.t_end_s());
+                                  std::fflush(stdout);
+                                }
+                              }};
+    c.time_offset_s = folder ? folder->time_offset_s : 0.0; // resumed: times go on
+    return std::make_unique<results::Recorder>(std::move(c));
   });
   robot::RobotGroupConfig rc;
   rc.robot = id;
@@ -120,6 +133,10 @@ int run(const cli::ParsedOptions& options, StopSignals& signals) {
   rc.tick = runtime::from_seconds(tick_s);
   rc.gene_period = runtime::from_seconds(gene_period_s);
   rc.recorder = recorder;
+  if (folder && folder->last) {
+    const auto& last = *folder->last;
+    rc.resume = robot::GaResume{last.generation, last.genomes, last.utilities, last.injected};
+  }
   const auto group = robot::spawn_robot_group(rt, rc);
   rt.send(group.ga, proto::StartEvolution{});
 

@@ -1,3 +1,4 @@
 #results / : the database(schema, transactions, a killed process), its background writer, the
-#recorder.
-adea_add_test(test_results LABELS results unit LIBS adea_results SOURCES results_db_test.cpp)
+#recorder, output folders (lock, contents, resume by replay); and the GA resumed from a database.
+adea_add_test(test_results LABELS results unit LIBS adea_results adea_robot
+              SOURCES results_db_test.cpp)

@@ -2,15 +2,25 @@
 // surviving a process that dies mid-transaction, appending on reopen, clear errors, and the
 // resume helpers (last_generations, delete_run); the background writer (DbWriter) keeping the
 // order, writing what is queued, and failing the recorder, hence the run, on a failed write.
+// Output folders: the lock (refused while held, never stale after a kill), what a folder may
+// hold (refused otherwise, left byte for byte as it was), the recorder resuming by replay (the
+// rows end as an uninterrupted run's; a row that differs fails the run), and a resumed GA
+// evaluating the population its database determines.
 #include "results/results_db.hpp"
 
 #include "results/db_writer.hpp"
+#include "results/output_folder.hpp"
 #include "results/recorder.hpp"
+#include "robot/ga_actor.hpp"
+#include "robot/sim_pool.hpp"
 #include "runtime/runtime.hpp"
+#include "sim/model.hpp"
+#include "sim/rng.hpp"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <signal.h>
 #include <sqlite3.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -23,9 +33,11 @@
 #include <random>
 #include <string>
 #include <thread>
+#include <variant>
 #include <vector>
 
 #include "sim/controller.hpp"
+#include "tests/results/folder_snapshot.hpp"
 #include "tests/results/sqlite_rows.hpp"
 
 namespace adea::results {
@@ -612,6 +624,377 @@ TEST_F(ResultsDbTest, ARecorderWritingInBackgroundFailsTheRunOnAFailedWrite) {
   db.reset();
   Reader rd(file());
   EXPECT_EQ(rd.count("generations"), 1);
+}
+
+// --- output folders: the lock ---
+
+using test_support::snapshot;
+using ::testing::HasSubstr;
+using ::testing::ThrowsMessage;
+
+fs::path lock_file(const std::string& dir) {
+  return fs::path(dir) / FolderLock::kFileName;
+}
+
+TEST_F(ResultsDbTest, ASecondLockOnAFolderIsRefusedNamingTheHoldersPid) {
+  const auto first = FolderLock::acquire(dir());
+  EXPECT_EQ(test_support::file_text(lock_file(dir())), std::to_string(getpid()) + "\n");
+  // flock locks belong to an open file, so a second open in the same process is refused too.
+  EXPECT_THAT([&] { FolderLock::acquire(dir()); },
+              ThrowsMessage<FolderRefused>(
+                  HasSubstr("in use by another adea run (pid " + std::to_string(getpid()) + ")")));
+}
+
+// The kernel drops a dead process's lock: a killed run leaves its lock file but never a lock,
+// and the next run learns that the last one did not end. A run that ends removes the file.
+TEST_F(ResultsDbTest, AKilledRunLeavesItsLockFileButNoLock) {
+  const pid_t child = fork();
+  ASSERT_GE(child, 0);
+  if (child == 0) {
+    const auto lock = FolderLock::acquire(dir());
+    kill(getpid(), SIGKILL);
+    _exit(1);
+  }
+  int status = 0;
+  ASSERT_EQ(waitpid(child, &status, 0), child);
+  ASSERT_TRUE(WIFSIGNALED(status));
+  EXPECT_EQ(test_support::file_text(lock_file(dir())), std::to_string(child) + "\n");
+  {
+    const auto lock = FolderLock::acquire(dir());
+    EXPECT_TRUE(lock.found_unended());
+    EXPECT_EQ(test_support::file_text(lock_file(dir())), std::to_string(getpid()) + "\n");
+  }
+  EXPECT_FALSE(fs::exists(lock_file(dir())));
+  EXPECT_FALSE(FolderLock::acquire(dir()).found_unended());
+}
+
+// A run that fails (an exception unwinding past its lock) leaves its lock file as a killed one.
+TEST_F(ResultsDbTest, AFailedRunKeepsItsLockFile) {
+  try {
+    const auto lock = FolderLock::acquire(dir());
+    throw std::runtime_error("the run failed");
+  } catch (const std::runtime_error&) {
+  }
+  EXPECT_TRUE(fs::exists(lock_file(dir())));
+  EXPECT_TRUE(FolderLock::acquire(dir()).found_unended());
+}
+
+TEST_F(ResultsDbTest, UnusableFoldersAreRefusedByName) {
+  EXPECT_THAT([] { FolderLock::acquire(""); },
+              ThrowsMessage<FolderRefused>(HasSubstr("an empty path names no folder")));
+  fs::create_directories(dir_);
+  const std::string file = (dir_ / "a_file").string();
+  std::ofstream(file) << "not a folder";
+  EXPECT_THAT([&] { FolderLock::acquire(file); },
+              ThrowsMessage<FolderRefused>(HasSubstr(file + " is not a folder")));
+  EXPECT_THAT([&] { FolderLock::acquire(file + "/sub"); },
+              ThrowsMessage<FolderRefused>(HasSubstr("cannot create the folder " + file)));
+  // A folder no one may write in, not even root.
+  EXPECT_THAT([] { FolderLock::acquire("/proc/1"); },
+              ThrowsMessage<FolderRefused>(HasSubstr("cannot write in the folder /proc/1")));
+  EXPECT_EQ(test_support::file_text(file), "not a folder");
+}
+
+// --- output folders: what they may hold ---
+
+// An SQLite file at `path` made by another program: `sql` run on it.
+void foreign_database(const fs::path& path, const std::string& sql) {
+  sqlite3* db = nullptr;
+  ASSERT_EQ(sqlite3_open(path.c_str(), &db), SQLITE_OK);
+  ASSERT_EQ(sqlite3_exec(db, sql.c_str(), nullptr, nullptr, nullptr), SQLITE_OK) << sql;
+  sqlite3_close(db);
+}
+
+// What adea did not make is refused, and the folder is left byte for byte as it was.
+TEST_F(ResultsDbTest, AFolderHoldingWhatAdeaDidNotMakeIsRefusedUnchanged) {
+  struct Case {
+    const char* name;
+    std::function<void(const fs::path&)> make;
+    const char* why;
+  };
+  const Case cases[] = {
+      {"text", [](const fs::path& d) { std::ofstream(d / "results.sqlite") << "my results\n"; },
+       "is not an adea results database"},
+      {"table",
+       [](const fs::path& d) {
+         foreign_database(d / "results.sqlite", "CREATE TABLE samples (x); INSERT INTO samples "
+                                                "VALUES (1)");
+       },
+       "holds a table 'samples', which adea does not make"},
+      {"newer",
+       [](const fs::path& d) {
+         foreign_database(d / "results.sqlite", "CREATE TABLE meta (key, value); "
+                                                "PRAGMA user_version = 99");
+       },
+       "was written by a newer adea"},
+      {"stray_wal", [](const fs::path& d) { std::ofstream(d / "results.sqlite-wal") << "wal"; },
+       "results.sqlite-wal is there without results.sqlite"},
+      {"journal",
+       [](const fs::path& d) {
+         ResultsDb::open(d.string()).set_meta("seed", "1");
+         std::ofstream(d / "results.sqlite-journal") << "journal";
+       },
+       "rollback journal"},
+      {"lock_dir", [](const fs::path& d) { fs::create_directories(d / "adea.lock"); },
+       "not a lock file adea made"},
+  };
+  for (const auto& c : cases) {
+    const fs::path d = dir_ / c.name;
+    fs::create_directories(d);
+    c.make(d);
+    std::ofstream(d / "notes.txt") << "mine";
+    const auto before = snapshot(d);
+    EXPECT_THAT([&] { FolderClaim::claim(d.string()); },
+                ThrowsMessage<FolderRefused>(HasSubstr(c.why)))
+        << c.name;
+    EXPECT_EQ(snapshot(d), before) << c.name;
+  }
+}
+
+// Files that are none of adea's are left alone: a folder holding a user's notes is used, and the
+// notes are neither read nor changed.
+TEST_F(ResultsDbTest, UnrelatedFilesAreLeftAlone) {
+  fs::create_directories(dir());
+  std::ofstream(fs::path(dir()) / "notes.txt") << "the run for the paper";
+  {
+    auto claim = FolderClaim::claim(dir());
+    EXPECT_FALSE(claim.recorded().has_database);
+    EXPECT_FALSE(claim.require_same_run("robots", {{"seed", "1"}}));
+  }
+  EXPECT_EQ(test_support::file_text(fs::path(dir()) / "notes.txt"), "the run for the paper");
+}
+
+// A killed run's folder (database, WAL, index, lock file) is read without changing a byte, and
+// another run is refused by the keys that differ; the same run is recognised.
+TEST_F(ResultsDbTest, AKilledRunsFolderIsReadWithoutChangingIt) {
+  const pid_t child = fork();
+  ASSERT_GE(child, 0);
+  if (child == 0) {
+    const auto lock = FolderLock::acquire(dir());
+    auto db = ResultsDb::open(dir());
+    db.set_meta("seed", "1");
+    db.set_meta("robots", "2");
+    db.commit();
+    db.add_generation(0, report(0, 0));
+    db.add_reception(0, reception(1.5, 1, 0, 2, 0.25f));
+    db.commit();
+    db.add_reception(0, reception(2.5, 1, 0, 3, 0.5f)); // not committed
+    kill(getpid(), SIGKILL);
+    _exit(1);
+  }
+  int status = 0;
+  ASSERT_EQ(waitpid(child, &status, 0), child);
+  ASSERT_TRUE(WIFSIGNALED(status));
+  const auto before = snapshot(dir());
+  ASSERT_TRUE(before.count("results.sqlite-wal") && before.count("results.sqlite-shm") &&
+              before.count("adea.lock"))
+      << "not a killed run's folder";
+  {
+    auto claim = FolderClaim::claim(dir());
+    EXPECT_TRUE(claim.lock().found_unended());
+    const auto& rec = claim.recorded();
+    EXPECT_EQ(rec.meta.at("seed"), "1");
+    EXPECT_EQ(rec.row_count("generations"), 1u);
+    EXPECT_EQ(rec.row_count("evaluations"), 3u);
+    EXPECT_EQ(rec.row_count("receptions"), 1u);
+    EXPECT_THAT(
+        [&] {
+          claim.require_same_run("robots", {{"seed", "2"}, {"robots", "2"}});
+        },
+        ThrowsMessage<FolderRefused>(
+            HasSubstr("holds a different swarm run: meta 'seed' is 1, this run's is 2")));
+  }
+  EXPECT_EQ(snapshot(dir()), before);
+  {
+    auto claim = FolderClaim::claim(dir());
+    EXPECT_TRUE(claim.require_same_run("robots", {{"seed", "1"}, {"robots", "2"}}));
+    EXPECT_THAT(
+        [&] {
+          claim.require_same_run("experiment", {{"experiment", "x"}});
+        },
+        ThrowsMessage<FolderRefused>(
+            HasSubstr("holds the results of a swarm run (adea swarm), not an experiment's")));
+  }
+  EXPECT_EQ(snapshot(dir()), before);
+}
+
+// --- the recorder resuming by replay ---
+
+using Write = std::variant<proto::GenerationReport, proto::Reception, proto::Injection,
+                           proto::EvolutionFinished>;
+
+// A run's writes as its recorder gets them: two robots, receptions and an injection between the
+// generations, and a reception after the last generation but before the robots finish.
+std::vector<Write> two_robot_run() {
+  return {report(0, 0),
+          reception(1.0, 1, 0, 2, 0.5f),
+          report(1, 0),
+          reception(2.0, 0, 1, 4, -0.5f),
+          injection(0, 1),
+          report(0, 1),
+          reception(3.0, 1, 0, 5, 0.75f),
+          report(1, 1),
+          reception(4.0, 0, 1, 6, 0.125f),
+          proto::EvolutionFinished{},
+          proto::EvolutionFinished{}};
+}
+
+// Replays `writes` through a recorder into DIR's database (2 robots), skipping `skip`.
+void record(const std::string& dir, const std::vector<Write>& writes, const ResumeSkip& skip,
+            bool background) {
+  auto db = std::make_shared<ResultsDb>(ResultsDb::open(dir));
+  runtime::Runtime rt({.clock = runtime::ClockKind::virtual_time, .threads = background ? 2u : 1u});
+  const auto recorder = rt.spawn("recorder", [&] {
+    return std::make_unique<Recorder>(RecorderConfig{db, 0, 2, {}, background, skip});
+  });
+  for (const auto& w : writes) {
+    std::visit([&](const auto& m) { rt.send(recorder, m); }, w);
+  }
+  try {
+    rt.run_until_quiescent();
+  } catch (...) {
+    rt.shutdown();
+    throw;
+  }
+  rt.shutdown();
+}
+
+// What a run killed after its `generations`-th generation's commit left: every write up to it.
+ResumeSkip killed_after(const std::string& dir, const std::vector<Write>& writes,
+                        std::uint64_t generations) {
+  auto db = ResultsDb::open(dir);
+  ResumeSkip skip;
+  for (const auto& w : writes) {
+    if (skip.generations == generations) {
+      break;
+    }
+    if (const auto* g = std::get_if<proto::GenerationReport>(&w)) {
+      db.add_generation(0, *g);
+      db.commit();
+      ++skip.generations;
+    } else if (const auto* r = std::get_if<proto::Reception>(&w)) {
+      db.add_reception(0, *r);
+      ++skip.receptions;
+    } else if (const auto* i = std::get_if<proto::Injection>(&w)) {
+      db.add_injection(0, *i);
+      ++skip.injections;
+    }
+  }
+  return skip;
+}
+
+void expect_same_tables(const std::string& a, const std::string& b, const std::string& what) {
+  test_support::SqliteRows ra((fs::path(a) / ResultsDb::kFileName).string());
+  test_support::SqliteRows rb((fs::path(b) / ResultsDb::kFileName).string());
+  for (const char* t : ResultsDb::kTables) {
+    const std::string sql = std::string("SELECT * FROM ") + t + " ORDER BY rowid";
+    EXPECT_EQ(ra.rows(sql), rb.rows(sql)) << "table " << t << ", " << what;
+  }
+}
+
+// Killed after any generation, with or without the background writer, the replay ends with the
+// uninterrupted run's rows. Killed after the last generation, its final commit (the reception
+// after it) may have happened or not: both end the same.
+TEST_F(ResultsDbTest, ARecorderResumingByReplayEndsWithTheUninterruptedRows) {
+  const auto writes = two_robot_run();
+  const std::string whole = (dir_ / "whole").string();
+  record(whole, writes, {}, false);
+  for (const bool background : {false, true}) {
+    for (std::uint64_t g = 1; g <= 4; ++g) {
+      const std::string what = "killed after generation " + std::to_string(g) +
+                               (background ? ", background writer" : "");
+      const std::string d =
+          (dir_ / ("killed" + std::to_string(g) + std::to_string(background))).string();
+      ResumeSkip skip = killed_after(d, writes, g);
+      skip.all_generations = g == 4;
+      record(d, writes, skip, background);
+      expect_same_tables(whole, d, what);
+    }
+    const std::string done = (dir_ / ("done" + std::to_string(background))).string();
+    record(done, writes, {}, false);
+    record(done, writes, {4, 4, 1, true}, background);
+    expect_same_tables(whole, done, "finished");
+  }
+}
+
+// A replay that computes another row than the database holds fails the run, naming it, and
+// writes nothing.
+TEST_F(ResultsDbTest, ARecorderResumingFailsOnARowThatDiffers) {
+  const auto writes = two_robot_run();
+  for (const bool background : {false, true}) {
+    const std::string d = (dir_ / ("differs" + std::to_string(background))).string();
+    const ResumeSkip skip = killed_after(d, writes, 3);
+    auto changed = writes;
+    std::get<proto::GenerationReport>(changed[2]).set_best_utility(0.75f);
+    EXPECT_THAT([&] { record(d, changed, skip, background); },
+                ThrowsMessage<std::runtime_error>(HasSubstr(
+                    "resume: generation 0 of robot 1, computed again, differs from what")));
+    auto fewer = writes;
+    fewer.erase(fewer.begin() + 3); // a reception less before the last committed generation
+    EXPECT_THAT([&] { record(d, fewer, skip, background); },
+                ThrowsMessage<std::runtime_error>(HasSubstr("resume: the number of receptions")));
+    Reader rd((fs::path(d) / ResultsDb::kFileName).string());
+    EXPECT_EQ(rd.count("generations"), 3);
+    EXPECT_EQ(rd.count("receptions"), 2);
+  }
+}
+
+// --- adea-robot's resume: its GA goes on from the last recorded generation ---
+
+// The GA takes back the last recorded generation (members, utilities) and the genome recorded
+// as injected into the next one; its first generation evaluates exactly the population those
+// rows determine (selection and mutation by that generation's seeded stream, then the injection)
+// and is numbered on from them.
+TEST_F(ResultsDbTest, AResumedGaEvaluatesThePopulationItsDatabaseDetermines) {
+  proto::Config config;
+  config.mutable_sim()->set_evaluation_steps(200);
+  const auto model = std::make_shared<const sim::Model>(sim::make_model(config.sim()));
+  const sim::GaParams params = sim::make_ga_params(config.ga());
+  constexpr std::uint64_t kSeed = 7;
+  const auto db = std::make_shared<ResultsDb>(ResultsDb::open(dir()));
+  const auto evolve = [&](std::uint32_t generations, std::optional<robot::GaResume> resume) {
+    runtime::Runtime rt({.clock = runtime::ClockKind::virtual_time, .threads = 1});
+    const auto recorder = rt.spawn("recorder", [&] {
+      return std::make_unique<Recorder>(RecorderConfig{db, 0, 1, {}});
+    });
+    const auto pool = rt.spawn(
+        "pool", [&] { return std::make_unique<robot::SimPool>(robot::SimPoolConfig{model}); });
+    const auto ga = rt.spawn("ga", [&] {
+      return std::make_unique<robot::GaActor>(
+          robot::GaActorConfig{0, kSeed, params, generations, pool, recorder, {}, {}, resume});
+    });
+    rt.send(ga, proto::StartEvolution{});
+    rt.run_until_quiescent();
+    rt.shutdown();
+  };
+  evolve(3, std::nullopt);
+  proto::Injection collected = injection(0, 3); // as if heard at the end of generation 2
+  *collected.mutable_genome() =
+      genome_of({0.5f, -0.5f, 0.25f, -0.25f, 0.125f, -0.125f, 1.0f, -1.0f, 0.0625f, 0.03125f});
+  db->add_injection(0, collected);
+  db->commit();
+
+  const auto last = db->last_generation(0, 0);
+  ASSERT_TRUE(last.has_value());
+  EXPECT_EQ(last->generation, 2u);
+  ASSERT_EQ(last->genomes.size(), params.population_size);
+  ASSERT_TRUE(last->injected.has_value());
+  sim::Rng rng(sim::derive_seed(kSeed, 0, sim::StreamPurpose::ga_mutation, 2));
+  auto expected = sim::select_and_mutate(params, last->genomes, last->utilities, rng);
+  const std::uint32_t member = sim::inject(expected, *last->injected);
+
+  evolve(5, robot::GaResume{last->generation, last->genomes, last->utilities, last->injected});
+  Reader rd(file());
+  EXPECT_EQ(rd.count("generations WHERE robot = 0"), 5);
+  EXPECT_EQ(rd.count("generations WHERE generation = 3"), 1);
+  const auto rows = rd.query("SELECT member, genome FROM evaluations WHERE generation = 3 "
+                             "ORDER BY member");
+  ASSERT_EQ(rows.size(), params.population_size);
+  for (std::uint32_t m = 0; m < params.population_size; ++m) {
+    const auto genome = parse_genome(rows[m].s(1));
+    EXPECT_EQ(genome, std::vector<float>(expected.genomes[m].begin(), expected.genomes[m].end()))
+        << "member " << m << (m == member ? " (the injected genome)" : "");
+  }
 }
 
 } // namespace

@@ -1,11 +1,18 @@
 // The virtual swarm end to end, read back from its SQLite file with plain SQL: no genes without
 // range, injection of the collected genome in place of the worst only when genes arrived, the
 // same database at 1 and 2 threads, the paper's 4-robot scenario, the world keeping bodies apart,
-// and a bad configuration refused by name.
+// and a bad configuration refused by name. Its output folder owned: a run killed (SIGKILL, a child
+// process) resumes to the uninterrupted run's tables at 1 and 2 threads, a finished run is left
+// as it is, another run's folder and a locked one are refused unchanged, and a replay that
+// computes other rows than the database's fails.
 #include "world/swarm.hpp"
 
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <signal.h>
+#include <sqlite3.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -18,13 +25,16 @@
 #include <map>
 #include <sstream>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "hal/virtual_port.hpp"
+#include "results/output_folder.hpp"
 #include "results/results_db.hpp"
 #include "runtime/runtime.hpp"
 #include "sim/config_error.hpp"
 #include "sim/world_physics.hpp"
+#include "tests/results/folder_snapshot.hpp"
 #include "tests/results/sqlite_rows.hpp"
 #include "world/world_actor.hpp"
 
@@ -181,6 +191,25 @@ std::int64_t check_injections(SqliteRows& db, std::uint32_t robots, std::uint32_
   return checked;
 }
 
+// Every table of both databases, every row in rowid order, equal; and enough in them that the
+// comparison means something.
+void expect_same_tables(const fs::path& d1, const fs::path& d2) {
+  SqliteRows a(db_file(d1));
+  SqliteRows b(db_file(d2));
+  EXPECT_GT(a.count("receptions"), 0) << "nothing exchanged: a weak comparison";
+  EXPECT_GT(a.count("injections"), 0) << "nothing injected: a weak comparison";
+  const auto tables = a.rows("SELECT name FROM sqlite_master WHERE type = 'table' ORDER BY name");
+  EXPECT_EQ(tables, b.rows("SELECT name FROM sqlite_master WHERE type = 'table' ORDER BY name"));
+  EXPECT_GE(tables.size(), 5u);
+  for (const auto& t : tables) {
+    const std::string sql = "SELECT * FROM " + t[0].substr(2) + " ORDER BY rowid";
+    const auto ra = a.rows(sql);
+    const auto rb = b.rows(sql);
+    EXPECT_EQ(ra.size(), rb.size()) << t[0];
+    EXPECT_TRUE(ra == rb) << "table " << t[0] << " differs between " << d1 << " and " << d2;
+  }
+}
+
 TEST(Swarm, NoGenesOutOfRangeMeansNoReceptionsAndNoInjections) {
   const auto dir = temp_dir("no_range");
   auto o = options(2, 5, dir);
@@ -226,22 +255,7 @@ TEST(Swarm, SameDatabaseAtOneAndTwoThreads) {
   o.threads = 2;
   o.out_dir = d2.string();
   run_swarm(o);
-  {
-    SqliteRows a(db_file(d1));
-    SqliteRows b(db_file(d2));
-    EXPECT_GT(a.count("receptions"), 0) << "nothing exchanged: a weak comparison";
-    EXPECT_GT(a.count("injections"), 0) << "nothing injected: a weak comparison";
-    const auto tables = a.rows("SELECT name FROM sqlite_master WHERE type = 'table' ORDER BY name");
-    EXPECT_EQ(tables, b.rows("SELECT name FROM sqlite_master WHERE type = 'table' ORDER BY name"));
-    EXPECT_GE(tables.size(), 5u);
-    for (const auto& t : tables) {
-      const std::string sql = "SELECT * FROM " + t[0].substr(2) + " ORDER BY rowid";
-      const auto ra = a.rows(sql);
-      const auto rb = b.rows(sql);
-      EXPECT_EQ(ra.size(), rb.size()) << t[0];
-      EXPECT_TRUE(ra == rb) << "table " << t[0] << " differs";
-    }
-  }
+  expect_same_tables(d1, d2);
   fs::remove_all(d1);
   fs::remove_all(d2);
 }
@@ -359,6 +373,169 @@ TEST(Swarm, BadConfigIsRefusedByName) {
     EXPECT_EQ(e.field(), "world.ir_loss_probability");
     EXPECT_NE(std::string(e.what()).find("world.ir_loss_probability"), std::string::npos);
   }
+}
+
+// --- the output folder: owned, resumed by replay ---
+
+using test_support::snapshot;
+using ::testing::HasSubstr;
+using ::testing::ThrowsMessage;
+
+std::int64_t committed_generations(const fs::path& dir) {
+  if (!fs::exists(db_file(dir))) {
+    return 0;
+  }
+  SqliteRows db(db_file(dir));
+  return db.count("generations");
+}
+
+// 4 robots, 6 generations (24 robot-generations) of short evaluations, into `dir`.
+SwarmOptions small(const fs::path& dir, unsigned threads) {
+  auto o = options(4, 6, dir);
+  o.config.mutable_sim()->set_evaluation_steps(500);
+  o.threads = threads;
+  return o;
+}
+
+// Runs `o` in a child process that SIGKILLs itself once `kill_after` generations are reported
+// and at least one is committed (from --threads 2 on the database writer may lag behind the
+// reports), so that the kill falls amid the run, its last generation's rows uncommitted.
+void run_killed(const SwarmOptions& o, std::uint64_t kill_after) {
+  const pid_t child = fork();
+  ASSERT_GE(child, 0);
+  if (child == 0) {
+    auto k = o;
+    std::uint64_t reported = 0;
+    k.on_generation = [&](const proto::GenerationReport&) {
+      if (++reported < kill_after) {
+        return;
+      }
+      for (int i = 0; i < 2000 && committed_generations(k.out_dir) == 0; ++i) {
+        std::this_thread::sleep_for(std::chrono::milliseconds(5));
+      }
+      kill(getpid(), SIGKILL);
+    };
+    try {
+      run_swarm(k);
+    } catch (...) {
+    }
+    _exit(3); // not killed: the parent sees an exit, not a signal
+  }
+  int status = 0;
+  ASSERT_EQ(waitpid(child, &status, 0), child);
+  ASSERT_TRUE(WIFSIGNALED(status) && WTERMSIG(status) == SIGKILL) << "status " << status;
+}
+
+// A run killed amid its generations, resumed by the same command, ends with every table, every
+// row, of the run done at once: at 1 thread and at 2 (the background database writer).
+TEST(Swarm, AKilledRunResumesToTheUninterruptedRunsTables) {
+  for (const unsigned threads : {1u, 2u}) {
+    const auto whole = temp_dir("whole" + std::to_string(threads));
+    const auto killed = temp_dir("killed" + std::to_string(threads));
+    auto o = small(killed, threads);
+    run_killed(o, 12);
+    const auto committed = committed_generations(killed);
+    EXPECT_GT(committed, 0);
+    EXPECT_LT(committed, 24);
+    EXPECT_TRUE(fs::exists(killed / results::FolderLock::kFileName)) << "a killed run's lock file";
+    const auto resumed = run_swarm(o);
+    EXPECT_EQ(resumed.resumed_generations, static_cast<std::uint64_t>(committed));
+    EXPECT_EQ(resumed.generations, 24u);
+    EXPECT_FALSE(fs::exists(killed / results::FolderLock::kFileName));
+    o.out_dir = whole.string();
+    run_swarm(o);
+    expect_same_tables(whole, killed);
+    fs::remove_all(whole);
+    fs::remove_all(killed);
+  }
+}
+
+// The same run again on a finished folder: nothing is run, no byte changes.
+TEST(Swarm, AFinishedRunIsLeftAsItIs) {
+  const auto dir = temp_dir("finished");
+  const auto o = small(dir, 1);
+  run_swarm(o);
+  const auto before = snapshot(dir);
+  const auto again = run_swarm(o);
+  EXPECT_TRUE(again.already_complete);
+  EXPECT_EQ(again.generations, 0u);
+  EXPECT_EQ(snapshot(dir), before);
+  fs::remove_all(dir);
+}
+
+// A folder holding another run is refused before anything is written, naming what differs, and
+// every file of it stays byte for byte: the killed run's database, its WAL and index, its lock
+// file. The same run is then resumed.
+TEST(Swarm, AnotherRunsFolderIsRefusedUnchanged) {
+  const auto dir = temp_dir("another");
+  const auto o = small(dir, 1);
+  run_killed(o, 8);
+  const auto before = snapshot(dir);
+  ASSERT_TRUE(before.count("results.sqlite-wal") && before.count("adea.lock"));
+  const auto refused = [&](const std::function<void(SwarmOptions&)>& change,
+                           const std::string& why) {
+    auto other = o;
+    change(other);
+    EXPECT_THAT([&] { run_swarm(other); }, ThrowsMessage<results::FolderRefused>(HasSubstr(why)));
+    EXPECT_EQ(snapshot(dir), before) << why;
+  };
+  refused([](SwarmOptions& x) { x.seed = 12; }, "meta 'seed' is 11, this run's is 12");
+  refused([](SwarmOptions& x) { x.robots = 3; }, "meta 'robots' is 4, this run's is 3");
+  refused([](SwarmOptions& x) { x.generations = 7; }, "meta 'generations' is 6, this run's is 7");
+  refused([](SwarmOptions& x) { x.config.mutable_sim()->set_evaluation_steps(400); },
+          "meta 'config' differs");
+  refused([](SwarmOptions& x) { x.clock = runtime::ClockKind::real_time; },
+          "meta 'clock' is virtual, this run's is real");
+  const auto committed = static_cast<std::uint64_t>(committed_generations(dir));
+  EXPECT_EQ(run_swarm(o).resumed_generations, committed);
+  EXPECT_EQ(committed_generations(dir), 24);
+  fs::remove_all(dir);
+}
+
+// Resuming trusts nothing: a replay that computes another row than the database holds (here one
+// changed by hand) fails the run, naming it.
+TEST(Swarm, AResumeThatComputesOtherRowsFails) {
+  const auto dir = temp_dir("tampered");
+  const auto o = small(dir, 1);
+  run_killed(o, 8);
+  sqlite3* db = nullptr;
+  ASSERT_EQ(sqlite3_open(db_file(dir).c_str(), &db), SQLITE_OK);
+  ASSERT_EQ(sqlite3_exec(db, "UPDATE evaluations SET utility = utility + 1 WHERE rowid = 1",
+                         nullptr, nullptr, nullptr),
+            SQLITE_OK);
+  sqlite3_close(db);
+  EXPECT_THAT([&] { run_swarm(o); },
+              ThrowsMessage<std::runtime_error>(HasSubstr("resume: generation 0 of robot")));
+  fs::remove_all(dir);
+}
+
+// While another run holds the folder, a run is refused at once, naming the holder's pid.
+TEST(Swarm, ALockedFolderIsRefusedNamingThePid) {
+  const auto dir = temp_dir("locked");
+  test_support::ForeignLock lock(dir);
+  ASSERT_TRUE(lock.held());
+  const auto before = snapshot(dir);
+  EXPECT_THAT([&] { run_swarm(small(dir, 1)); },
+              ThrowsMessage<results::FolderRefused>(
+                  HasSubstr("in use by another adea run (pid " + std::to_string(getpid()) + ")")));
+  EXPECT_EQ(snapshot(dir), before);
+  fs::remove_all(dir);
+}
+
+// A --clock real run is not a function of its seed: killed, it cannot be replayed, and its folder
+// is refused.
+TEST(Swarm, AKilledRealClockRunIsRefused) {
+  const auto dir = temp_dir("real");
+  auto o = options(2, 4, dir);
+  o.config.mutable_sim()->set_evaluation_steps(100);
+  o.clock = runtime::ClockKind::real_time;
+  o.threads = 1;
+  run_killed(o, 2);
+  const auto before = snapshot(dir);
+  EXPECT_THAT([&] { run_swarm(o); },
+              ThrowsMessage<results::FolderRefused>(HasSubstr("cannot be resumed")));
+  EXPECT_EQ(snapshot(dir), before);
+  fs::remove_all(dir);
 }
 
 } // namespace
