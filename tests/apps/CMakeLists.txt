@@ -1,5 +1,6 @@
 # End-to-end: the adea binary as a user runs it.
-adea_add_test(test_cli LABELS apps scenario LIBS adea_proto SOURCES cli_test.cpp)
+adea_add_test(test_cli LABELS apps scenario LIBS adea_proto adea_sim SQLite::SQLite3
+              SOURCES cli_test.cpp)
 add_dependencies(test_cli adea adea-robot)
 # adea experiment / export: the plan library directly, the runner through the binary.
 adea_add_test(test_experiment LABELS apps scenario LIBS adea_experiment SQLite::SQLite3

@@ -1,18 +1,36 @@
-// The command line as a researcher's script sees it: exit codes, error messages, JSON fields.
+// The command line as a researcher's script sees it: exit codes, error messages, JSON fields,
+// and output folders: unusable, locked or another run's refused (exit 2, unchanged), a finished
+// run left as it is, a killed adea-robot resumed from its last recorded generation.
 #include "run_adea.hpp"
 #include <gtest/gtest.h>
 
+#include <fcntl.h>
+#include <poll.h>
+#include <signal.h>
+#include <sqlite3.h>
+#include <sys/prctl.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
 #include <array>
+#include <chrono>
 #include <cstdio>
+#include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <iterator>
 #include <map>
 #include <set>
 #include <string>
+#include <thread>
+#include <vector>
 
 #include <google/protobuf/util/json_util.h>
 
 #include "adea/reports.pb.h"
+#include "sim/genetic_algorithm.hpp"
+#include "sim/rng.hpp"
+#include "tests/results/folder_snapshot.hpp"
 
 namespace {
 
@@ -189,6 +207,313 @@ TEST(Cli, HelpListsEveryOption) {
   for (const char* o : {"--generations", "--seed", "--threads", "--config", "--set", "--json"}) {
     EXPECT_NE(r.out.find(o), std::string::npos) << o;
   }
+}
+
+// --- output folders ---
+
+namespace fs = std::filesystem;
+using adea::test_support::snapshot;
+
+// A fresh folder under the temporary directory, removed at the end of the test.
+class Folder {
+public:
+  explicit Folder(const std::string& name)
+      : path_(fs::temp_directory_path() / ("adea_cli_" + std::to_string(getpid()) + "_" + name)) {
+    fs::remove_all(path_);
+  }
+  ~Folder() { fs::remove_all(path_); }
+  Folder(const Folder&) = delete;
+  Folder& operator=(const Folder&) = delete;
+  const fs::path& path() const { return path_; }
+  std::string operator/(const std::string& name) const { return (path_ / name).string(); }
+
+private:
+  fs::path path_;
+};
+
+bool has(const std::string& out, const std::string& what) {
+  return out.find(what) != std::string::npos;
+}
+
+// A small swarm; `robots`, `generations`, `seed` and `more` change it.
+std::string small_swarm(const std::string& robots = "2", const std::string& generations = "2",
+                        const std::string& seed = "3", const std::string& more = "") {
+  return "swarm --robots " + robots + " --generations " + generations + " --seed " + seed +
+         " --set sim.evaluation_steps=100 --quiet" + more;
+}
+const std::string kSmallSwarm = small_swarm();
+
+TEST(Cli, SwarmRefusesUnusableFolders) {
+  const Folder f("unusable");
+  fs::create_directories(f.path());
+  const auto empty = run(kSmallSwarm + " --out ''");
+  EXPECT_EQ(empty.status, 2) << empty.out;
+  EXPECT_TRUE(has(empty.out, "--out: an empty path names no folder")) << empty.out;
+  std::ofstream(f / "file") << "mine";
+  const auto file = run(kSmallSwarm + " --out " + (f / "file"));
+  EXPECT_EQ(file.status, 2) << file.out;
+  EXPECT_TRUE(has(file.out, "is not a folder")) << file.out;
+  const auto through = run(kSmallSwarm + " --out " + (f / "file") + "/sub");
+  EXPECT_EQ(through.status, 2) << through.out;
+  EXPECT_TRUE(has(through.out, "cannot create the folder")) << through.out;
+  const auto unwritable = run(kSmallSwarm + " --out /proc/1"); // not even root writes there
+  EXPECT_EQ(unwritable.status, 2) << unwritable.out;
+  EXPECT_TRUE(has(unwritable.out, "cannot write in the folder /proc/1")) << unwritable.out;
+  EXPECT_EQ(adea::test_support::file_text(f / "file"), "mine");
+}
+
+TEST(Cli, SwarmRefusesAFolderInUseNamingThePid) {
+  const Folder f("in_use");
+  adea::test_support::ForeignLock lock(f.path());
+  ASSERT_TRUE(lock.held());
+  const auto before = snapshot(f.path());
+  const auto r = run(kSmallSwarm + " --out " + f.path().string());
+  EXPECT_EQ(r.status, 2) << r.out;
+  EXPECT_TRUE(has(r.out, "in use by another adea run (pid " + std::to_string(getpid()) + ")"))
+      << r.out;
+  EXPECT_EQ(snapshot(f.path()), before);
+}
+
+// The same command again on a finished run: nothing to do, exit 0, no byte changed. Any other
+// run on that folder: exit 2, naming what differs, no byte changed.
+TEST(Cli, SwarmOnAFinishedRunsFolder) {
+  const Folder f("finished");
+  const std::string out = " --out " + f.path().string();
+  const auto first = run(kSmallSwarm + out);
+  ASSERT_EQ(first.status, 0) << first.out;
+  const auto before = snapshot(f.path());
+  const auto again = run(kSmallSwarm + out);
+  EXPECT_EQ(again.status, 0) << again.out;
+  EXPECT_TRUE(has(again.out, "already holds this whole run: nothing to do")) << again.out;
+  EXPECT_EQ(snapshot(f.path()), before);
+  const std::pair<std::string, std::string> others[] = {
+      {small_swarm("2", "2", "4"), "meta 'seed' is 3, this run's is 4"},
+      {small_swarm("3"), "meta 'robots' is 2, this run's is 3"},
+      {small_swarm("2", "3"), "meta 'generations' is 2, this run's is 3"},
+      {small_swarm("2", "2", "3", " --clock real"), "meta 'clock' is virtual, this run's is real"},
+      {small_swarm("2", "2", "3", " --set ga.mutation_rate=0.2"), "meta 'config' differs"},
+  };
+  for (const auto& [change, why] : others) {
+    const auto r = run(change + out);
+    EXPECT_EQ(r.status, 2) << change << ": " << r.out;
+    EXPECT_TRUE(has(r.out, why)) << change << ": " << r.out;
+    EXPECT_EQ(snapshot(f.path()), before) << change;
+  }
+}
+
+// `adea world` on a free loopback port, for one robot; killed with the test.
+class World {
+public:
+  World() {
+    int fds[2];
+    if (pipe(fds) != 0) {
+      return;
+    }
+    pid_ = fork();
+    if (pid_ == 0) {
+      prctl(PR_SET_PDEATHSIG, SIGKILL);
+      dup2(fds[1], 1);
+      const int null = open("/dev/null", O_WRONLY);
+      dup2(null, 2);
+      const std::string bin = std::string(ADEA_BIN_DIR) + "/adea";
+      execl(bin.c_str(), bin.c_str(), "world", "--listen", "127.0.0.1:0", "--robots", "1", "--seed",
+            "3", static_cast<char*>(nullptr));
+      _exit(127);
+    }
+    close(fds[1]);
+    std::string line;
+    char c = 0;
+    for (int waited = 0; waited < 100; ++waited) { // 20 s at most
+      pollfd p{fds[0], POLLIN, 0};
+      if (poll(&p, 1, 200) <= 0) {
+        continue;
+      }
+      while (read(fds[0], &c, 1) == 1 && c != '\n') {
+        line += c;
+      }
+      break;
+    }
+    close(fds[0]);
+    const auto colon = line.rfind(':', line.find(" robots"));
+    if (line.rfind("listening 127.0.0.1:", 0) == 0 && colon != std::string::npos) {
+      hal_ = "tcp:127.0.0.1:" + std::to_string(std::atoi(line.c_str() + colon + 1));
+    }
+  }
+  ~World() {
+    if (pid_ > 0) {
+      kill(pid_, SIGKILL);
+      waitpid(pid_, nullptr, 0);
+    }
+  }
+  World(const World&) = delete;
+  World& operator=(const World&) = delete;
+  const std::string& hal() const { return hal_; } // empty: it did not start
+
+private:
+  pid_t pid_ = -1;
+  std::string hal_;
+};
+
+// Every row of `sql` in DIR/results.sqlite, cells as text joined by '|'.
+std::vector<std::string> rows(const fs::path& dir, const std::string& sql) {
+  std::vector<std::string> out;
+  sqlite3* db = nullptr;
+  if (sqlite3_open_v2((dir / "results.sqlite").c_str(), &db, SQLITE_OPEN_READONLY, nullptr) ==
+      SQLITE_OK) {
+    sqlite3_busy_timeout(db, 2000);
+    sqlite3_stmt* st = nullptr;
+    if (sqlite3_prepare_v2(db, sql.c_str(), -1, &st, nullptr) == SQLITE_OK) {
+      while (sqlite3_step(st) == SQLITE_ROW) {
+        std::string row;
+        for (int i = 0; i < sqlite3_column_count(st); ++i) {
+          const auto* t = sqlite3_column_text(st, i);
+          if (i > 0) {
+            row += '|';
+          }
+          row += t ? reinterpret_cast<const char*>(t) : "NULL";
+        }
+        out.push_back(row);
+      }
+    }
+    sqlite3_finalize(st);
+  }
+  sqlite3_close(db);
+  return out;
+}
+
+long long number(const fs::path& dir, const std::string& sql) {
+  const auto r = rows(dir, sql);
+  return r.empty() || r[0] == "NULL" ? -1 : std::atoll(r[0].c_str());
+}
+
+adea::sim::Genome genome_of(const std::string& text) {
+  adea::sim::Genome g{};
+  const char* at = text.c_str();
+  for (auto& w : g) {
+    char* end = nullptr;
+    w = std::strtof(at, &end);
+    at = *end == ',' ? end + 1 : end;
+  }
+  return g;
+}
+
+TEST(Cli, RobotRefusesUnusableLockedAndOtherKindsOfFolders) {
+  const std::string robot = "--id 0 --hal tcp:127.0.0.1:1 --generations 1 --out ";
+  const auto empty = adea::test_support::run_program("adea-robot", robot + "''");
+  EXPECT_EQ(empty.status, 2) << empty.out;
+  EXPECT_TRUE(has(empty.out, "--out: an empty path names no folder")) << empty.out;
+
+  const Folder locked("robot_locked");
+  adea::test_support::ForeignLock lock(locked.path());
+  ASSERT_TRUE(lock.held());
+  const auto in_use = adea::test_support::run_program("adea-robot", robot + locked.path().string());
+  EXPECT_EQ(in_use.status, 2) << in_use.out;
+  EXPECT_TRUE(has(in_use.out, "(pid " + std::to_string(getpid()) + ")")) << in_use.out;
+
+  const Folder swarm("robot_in_swarm");
+  ASSERT_EQ(run(kSmallSwarm + " --out " + swarm.path().string()).status, 0);
+  const auto before = snapshot(swarm.path());
+  const auto r = adea::test_support::run_program("adea-robot", robot + swarm.path().string());
+  EXPECT_EQ(r.status, 2) << r.out;
+  EXPECT_TRUE(has(r.out, "holds the results of a swarm run (adea swarm), not a robot run's"))
+      << r.out;
+  EXPECT_EQ(snapshot(swarm.path()), before);
+}
+
+// adea-robot killed (SIGKILL) amid its run, then started again with the same folder: it goes on
+// from its last recorded generation. The generations are numbered on, each once; its times go on;
+// its first new generation evaluates exactly the population the database determines (the last
+// recorded generation's members and utilities, selected and mutated by that generation's seeded
+// stream; a lone robot hears no genes, so nothing is injected). Another seed is refused.
+TEST(Cli, RobotResumesFromItsLastRecordedGeneration) {
+  const World world;
+  ASSERT_FALSE(world.hal().empty()) << "adea world did not start";
+  const Folder f("robot_resume");
+  // Everything but --seed and --generations.
+  const std::string command = " --id 0 --hal " + world.hal() +
+                              " --threads 1 --sim-rate 4000 --set sim.evaluation_steps=100 "
+                              "--quiet --out " +
+                              f.path().string();
+  std::vector<std::string> args = {std::string(ADEA_BIN_DIR) + "/adea-robot"};
+  for (std::size_t at = 1; at < command.size();) {
+    const auto space = command.find(' ', at);
+    args.push_back(command.substr(at, space - at));
+    at = space == std::string::npos ? command.size() : space + 1;
+  }
+  for (const char* a : {"--seed", "5", "--generations", "0"}) { // until killed
+    args.emplace_back(a);
+  }
+
+  const pid_t robot = fork();
+  ASSERT_GE(robot, 0);
+  if (robot == 0) {
+    prctl(PR_SET_PDEATHSIG, SIGKILL);
+    const int null = open("/dev/null", O_WRONLY);
+    dup2(null, 1);
+    dup2(null, 2);
+    std::vector<char*> argv;
+    for (auto& a : args) {
+      argv.push_back(a.data());
+    }
+    argv.push_back(nullptr);
+    execv(argv[0], argv.data());
+    _exit(127);
+  }
+  long long committed = 0;
+  for (int i = 0; i < 600 && committed < 2; ++i) { // 30 s at most
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    committed = number(f.path(), "SELECT COUNT(*) FROM generations");
+  }
+  kill(robot, SIGKILL);
+  waitpid(robot, nullptr, 0);
+  ASSERT_GE(committed, 2) << "the robot recorded no generations";
+  const long long last = number(f.path(), "SELECT MAX(generation) FROM generations");
+  ASSERT_EQ(number(f.path(), "SELECT COUNT(*) FROM generations"), last + 1);
+  const auto members = rows(f.path(), "SELECT utility, genome FROM evaluations WHERE generation "
+                                      "= " +
+                                          std::to_string(last) + " ORDER BY member");
+  const double last_end = std::atof(
+      rows(f.path(), "SELECT t_end FROM generations WHERE generation = " + std::to_string(last))
+          .at(0)
+          .c_str());
+
+  const auto resumed = adea::test_support::run_program(
+      "adea-robot", command + " --seed 5 --generations " + std::to_string(last + 3));
+  ASSERT_EQ(resumed.status, 0) << resumed.out;
+  EXPECT_EQ(number(f.path(), "SELECT COUNT(*) FROM generations"), last + 3);
+  EXPECT_EQ(number(f.path(), "SELECT COUNT(DISTINCT generation) FROM generations"), last + 3);
+  EXPECT_EQ(number(f.path(), "SELECT MAX(generation) FROM generations"), last + 2);
+  const double next_start = std::atof(rows(f.path(), "SELECT t_start FROM generations WHERE "
+                                                     "generation = " +
+                                                         std::to_string(last + 1))
+                                          .at(0)
+                                          .c_str());
+  EXPECT_GE(next_start, last_end) << "the resumed robot's times start over";
+
+  adea::sim::Population population;
+  std::vector<float> utilities;
+  for (const auto& m : members) {
+    utilities.push_back(std::strtof(m.c_str(), nullptr));
+    population.push_back(genome_of(m.substr(m.find('|') + 1)));
+  }
+  const auto params = adea::sim::make_ga_params(adea::proto::GaConfig{});
+  adea::sim::Rng rng(adea::sim::derive_seed(5, 0, adea::sim::StreamPurpose::ga_mutation,
+                                            static_cast<std::uint32_t>(last)));
+  const auto expected = adea::sim::select_and_mutate(params, population, utilities, rng);
+  const auto evaluated = rows(f.path(), "SELECT genome FROM evaluations WHERE generation = " +
+                                            std::to_string(last + 1) + " ORDER BY member");
+  ASSERT_EQ(evaluated.size(), expected.genomes.size());
+  for (std::size_t m = 0; m < evaluated.size(); ++m) {
+    EXPECT_EQ(genome_of(evaluated[m]), expected.genomes[m]) << "member " << m;
+  }
+  EXPECT_EQ(number(f.path(), "SELECT COUNT(*) FROM injections"), 0);
+
+  const auto before = snapshot(f.path());
+  const auto other = adea::test_support::run_program(
+      "adea-robot", command + " --seed 6 --generations " + std::to_string(last + 4));
+  EXPECT_EQ(other.status, 2) << other.out;
+  EXPECT_TRUE(has(other.out, "meta 'seed' is 5, this run's is 6")) << other.out;
+  EXPECT_EQ(snapshot(f.path()), before);
 }
 
 } // namespace

@@ -1,5 +1,6 @@
 // `adea experiment`, `adea export`: the experiment file, the runs table and its seeds,
-// determinism across --threads, resume after SIGKILL, and CSV export.
+// determinism across --threads, resume after SIGKILL, its folder owned (a second experiment on it
+// refused at once, another's folder left unchanged), and CSV export.
 #include "run_adea.hpp"
 #include <gtest/gtest.h>
 #include <signal.h>
@@ -22,6 +23,7 @@
 #include "apps/experiment/experiment_plan.hpp"
 #include "sim/config_error.hpp"
 #include "sim/rng.hpp"
+#include "tests/results/folder_snapshot.hpp"
 
 namespace {
 
@@ -257,21 +259,45 @@ TEST_F(ExperimentTest, RunsTableAndSameResultsAtAnyThreadCount) {
   expect_same_tables(out("t1"), out("t2"));
 }
 
+// Refused before anything is written: every file of the folder stays byte for byte.
 TEST_F(ExperimentTest, RefusesADirectoryOfAnotherExperiment) {
+  using adea::test_support::snapshot;
   const auto file = write("small.textproto", kSmall);
   ASSERT_EQ(adea("experiment " + file + " --out " + out("r") + " --quiet").status, 0);
   const auto other = write("other.textproto", kSmall + "seed: 6");
+  const auto before = snapshot(out("r"));
   const auto r = adea("experiment " + other + " --out " + out("r"));
   EXPECT_EQ(r.status, 2) << r.out;
   EXPECT_NE(r.out.find("different experiment"), std::string::npos) << r.out;
+  EXPECT_EQ(snapshot(out("r")), before);
   // a swarm's directory is not an experiment's either
   ASSERT_EQ(adea("swarm --robots 2 --generations 1 --set sim.evaluation_steps=100 --quiet --out " +
                  out("s"))
                 .status,
             0);
+  const auto swarm = snapshot(out("s"));
   const auto s = adea("experiment " + file + " --out " + out("s"));
   EXPECT_EQ(s.status, 2) << s.out;
   EXPECT_NE(s.out.find("not an experiment"), std::string::npos) << s.out;
+  EXPECT_EQ(snapshot(out("s")), swarm);
+}
+
+// A partial/ folder that no experiment's results go with is not adea's: the runner would remove
+// it, so the folder is refused.
+TEST_F(ExperimentTest, RefusesAPartialFolderItDidNotMake) {
+  using adea::test_support::snapshot;
+  const auto file = write("small.textproto", kSmall);
+  fs::create_directories(fs::path(out("p")) / "partial");
+  std::ofstream(fs::path(out("p")) / "partial" / "my_notes.txt") << "keep me";
+  const auto before = snapshot(out("p"));
+  const auto r = adea("experiment " + file + " --out " + out("p"));
+  EXPECT_EQ(r.status, 2) << r.out;
+  EXPECT_NE(r.out.find("partial is there, but no experiment's results"), std::string::npos)
+      << r.out;
+  EXPECT_EQ(snapshot(out("p")), before);
+  const auto f = adea("experiment " + file + " --out " + file);
+  EXPECT_EQ(f.status, 2) << f.out;
+  EXPECT_NE(f.out.find("is not a folder"), std::string::npos) << f.out;
 }
 
 // Starts adea in the background; the caller kills or waits for it.
@@ -347,6 +373,41 @@ TEST_F(ExperimentTest, KilledExperimentResumesToTheSameResults) {
   ASSERT_EQ(resumed.status, 0) << resumed.out;
   EXPECT_EQ(resumed.out.find("(0 already done"), std::string::npos) << resumed.out;
   expect_same_tables(out("whole"), dir);
+}
+
+// Two experiments on one folder: the second is refused at once, naming the first's pid, and
+// changes nothing; the first (stopped meanwhile, so that it is surely still going) then ends as
+// if alone.
+TEST_F(ExperimentTest, ASecondExperimentOnTheFolderIsRefusedAtOnce) {
+  using adea::test_support::snapshot;
+  const auto file = write("small.textproto", kSmall);
+  ASSERT_EQ(adea("experiment " + file + " --out " + out("alone") + " --quiet").status, 0);
+  const std::string dir = out("shared");
+  const pid_t first = spawn_adea({"experiment", file, "--out", dir, "--threads", "1"});
+  ASSERT_GT(first, 0);
+  const auto lock = fs::path(dir) / "adea.lock";
+  const std::string pid = std::to_string(first);
+  bool holds = false;
+  for (int i = 0; i < 20000 && !holds; ++i) { // 10 s at most
+    holds = fs::exists(lock) && adea::test_support::file_text(lock) == pid + "\n";
+    if (!holds) {
+      std::this_thread::sleep_for(std::chrono::microseconds(500));
+    }
+  }
+  ASSERT_TRUE(holds) << "the first experiment never took its folder";
+  ASSERT_EQ(kill(first, SIGSTOP), 0);
+  const auto before = snapshot(dir);
+  const auto second = adea("experiment " + file + " --out " + dir + " --threads 1");
+  const auto after = snapshot(dir);
+  kill(first, SIGCONT);
+  int status = 0;
+  ASSERT_EQ(waitpid(first, &status, 0), first);
+  EXPECT_EQ(second.status, 2) << second.out;
+  EXPECT_NE(second.out.find("in use by another adea run (pid " + pid + ")"), std::string::npos)
+      << second.out;
+  EXPECT_EQ(after, before);
+  ASSERT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << status;
+  expect_same_tables(out("alone"), dir);
 }
 
 // --- export ---
