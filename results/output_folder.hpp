@@ -6,8 +6,9 @@
 // The lock is DIR/adea.lock, held with flock(2) for the whole run and holding the run's pid. The
 // kernel drops the lock when the process dies, however it dies, so a killed run never leaves a
 // stale lock: its lock file stays behind, unlocked, naming the dead pid, which is how a later run
-// knows the last one did not end (FolderLock::found_unended). A run that ends, in success or in
-// an error, removes the file. A second run on a locked folder is refused at once, naming the pid.
+// knows the last one did not end (FolderLock::found_unended). A run that succeeds removes the
+// file; one that fails leaves it, as a killed one does. A second run on a locked folder is
+// refused at once, naming the pid.
 //
 // What a folder may hold: results.sqlite with its -wal and -shm files, adea.lock, and for an
 // experiment its partial/ folder, all made by adea; anything else in the folder is left alone

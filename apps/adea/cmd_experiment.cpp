@@ -80,9 +80,14 @@ const Command& experiment_command() {
        "seed, param, value, status) and the tables of `adea swarm` keyed by run. Several swarms "
        "run at once, one thread each; results do not depend on --threads. Started again with "
        "the same FILE and DIR, a killed experiment resumes: done runs are kept, the others "
-       "redone; a DIR holding a different experiment is refused.",
+       "redone; a DIR holding a different experiment, another command's results or files adea "
+       "did not make is refused (exit 2, unchanged). DIR is locked while the experiment runs: "
+       "a second one on it is refused at once, naming the first's pid.",
        {
-           {"out", "DIR", "where results.sqlite is written (required)", ""},
+           {"out", "DIR",
+            "where results.sqlite is written (required; created if missing; other files in "
+            "DIR are left alone)",
+            ""},
            {"threads", "T", "swarms run at once, one thread each (0: all hardware threads)", "0"},
            {"quiet", "", "no progress bar or per-run lines", ""},
        },

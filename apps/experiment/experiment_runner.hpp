@@ -35,9 +35,11 @@ struct RunnerOptions {
   std::function<void(const Progress&, const Point&, const PlannedRun&)> on_run_done;
 };
 
-// Throws cli::UsageError if DIR holds a different experiment or results that are not an
-// experiment's; std::runtime_error for database or swarm failures (the first one, after the
-// runs already going have stopped).
+// DIR is claimed for the whole run (results/output_folder.hpp): locked, and refused before
+// anything is written, left as it was, unless it is new, empty or holds this very experiment.
+// Throws cli::UsageError for a refused DIR (locked by another run, a different experiment,
+// another command's results, files adea did not make); std::runtime_error for database or swarm
+// failures (the first one, after the runs already going have stopped).
 Progress run_experiment(const Plan& plan, const RunnerOptions& options);
 
 } // namespace adea::experiment
