@@ -44,8 +44,9 @@ results::ResumeSkip claim_output(results::FolderClaim& claim, const SwarmOptions
   const std::uint64_t total = static_cast<std::uint64_t>(o.robots) * o.generations;
   if (skip.generations > total || (skip.generations == 0 && skip.receptions + skip.injections)) {
     claim.refuse(claim.database_path() + " holds " + std::to_string(skip.generations) +
-                 " generations of a run of " + std::to_string(total) +
-                 ", with receptions or injections: not as adea leaves a folder");
+                 " robot-generations, " + std::to_string(skip.receptions) + " receptions and " +
+                 std::to_string(skip.injections) + " injections of a run of " +
+                 std::to_string(total) + " robot-generations: not as adea leaves a folder");
   }
   skip.all_generations = skip.generations == total;
   // Finished, unless its lock file says its process never ended: killed after its last
