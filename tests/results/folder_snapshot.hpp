@@ -1,10 +1,12 @@
 #pragma once
-// Every file under a folder with its bytes (folders as "<dir>"): a refused run must leave its
-// folder exactly as it found it, every file byte for byte and no file more or less.
+// Every file under a folder with a digest of its bytes (folders as "<dir>"): a refused run must
+// leave its folder exactly as it found it, every file byte for byte and no file more or less.
 #include <fcntl.h>
 #include <sys/file.h>
 #include <unistd.h>
 
+#include <cstdint>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -13,6 +15,8 @@
 
 namespace adea::test_support {
 
+// Each file as "<size> bytes, fnv1a <digest>": a readable failure message, and as good as an md5
+// at catching a changed byte.
 inline std::map<std::string, std::string> snapshot(const std::filesystem::path& dir) {
   std::map<std::string, std::string> out;
   for (const auto& e : std::filesystem::recursive_directory_iterator(dir)) {
@@ -24,7 +28,13 @@ inline std::map<std::string, std::string> snapshot(const std::filesystem::path& 
     std::ifstream in(e.path(), std::ios::binary);
     std::stringstream bytes;
     bytes << in.rdbuf();
-    out[name] = bytes.str();
+    std::uint64_t h = 14695981039346656037ull; // FNV-1a, 64 bits
+    for (const unsigned char c : bytes.str()) {
+      h = (h ^ c) * 1099511628211ull;
+    }
+    char digest[17];
+    std::snprintf(digest, sizeof digest, "%016llx", static_cast<unsigned long long>(h));
+    out[name] = std::to_string(bytes.str().size()) + " bytes, fnv1a " + digest;
   }
   return out;
 }
