@@ -22,9 +22,8 @@ double parse_speed(const std::string& s) {
   return v;
 }
 
-int run(const cli::ParsedOptions& options) {
-  cli::StopSignals signals; // before the server's threads
-
+// Where and how fast the world runs, and how it defends itself against its peers.
+world::WorldServerConfig server_config(const cli::ParsedOptions& options) {
   const auto config = cli::load_config(options.get("config"), options.all("set"));
   world::WorldServerConfig w;
   const auto model = sim::make_model(config.sim());
@@ -32,6 +31,11 @@ int run(const cli::ParsedOptions& options) {
   w.robots = static_cast<std::uint32_t>(*options.get_int("robots", 1, 100000));
   w.seed = *options.get_u64("seed");
   w.speed = parse_speed(*options.get("speed"));
+  if (options.has("max-connections")) { // else the default, which depends on --robots
+    w.max_connections = static_cast<std::uint32_t>(*options.get_int("max-connections", 1, 1000000));
+  }
+  w.handshake_timeout_s = *options.get_double("handshake-timeout-s", 0.01, 3600);
+  w.idle_timeout_s = *options.get_double("idle-timeout-s", 0.01, 3600);
   const auto listen = options.get("listen");
   if (!listen) {
     throw cli::UsageError("--listen HOST:PORT is required (e.g. 127.0.0.1:0)");
@@ -43,6 +47,12 @@ int run(const cli::ParsedOptions& options) {
   } catch (const std::invalid_argument& e) {
     throw cli::UsageError(std::string("--listen: ") + e.what());
   }
+  return w;
+}
+
+int run(const cli::ParsedOptions& options) {
+  cli::StopSignals signals; // before the server's threads
+  const world::WorldServerConfig w = server_config(options);
   world::WorldServer server(w);
   // The first stdout line is the contract with scripts that asked for port 0.
   std::printf("listening %s:%u robots %u speed %g\n", w.host.c_str(), server.port(), w.robots,
@@ -50,9 +60,7 @@ int run(const cli::ParsedOptions& options) {
   std::fflush(stdout);
   signals.watch([&server] { server.stop(); });
   server.run();
-  std::fprintf(stderr, "adea world: stopped after %llu ticks, %llu connections closed for errors\n",
-               static_cast<unsigned long long>(server.ticks()),
-               static_cast<unsigned long long>(server.closed_for_errors()));
+  std::fprintf(stderr, "adea world: stopped: %s\n", server.status().c_str());
   return 0;
 }
 
@@ -64,13 +72,24 @@ const Command& world_command() {
        "Serve the arena to adea-robot processes over TCP: N bodies in the world's physics and "
        "IR medium, on the wall clock. Each robot connects with --hal tcp:HOST:PORT and its id; "
        "a robot that disconnects leaves its body standing, a robot reconnecting with the same "
-       "id gets it back. Prints 'listening HOST:PORT ...' as its first line; SIGINT/SIGTERM "
-       "stops it.",
+       "id gets it back. A robot sending gene packets faster than the IR air time allows has "
+       "the extra ones dropped (counted, and logged at most 10 lines a second per kind). "
+       "Prints 'listening HOST:PORT ...' as its first line; SIGINT/SIGTERM/SIGHUP stop it, "
+       "with the counters on stderr.",
        {
            {"listen", "HOST:PORT", "address to listen on (port 0: any free one, printed)", ""},
            {"robots", "N", "bodies in the arena (robot ids 0..N-1)", "4"},
            {"speed", "K", "world seconds per wall second", "1"},
            {"seed", "S", "seed of the start poses and the world's noise", "1"},
+           {"max-connections", "N",
+            "connections open at once, handshaking or not; one more is refused at once",
+            "robots + 16"},
+           {"handshake-timeout-s", "S",
+            "wall seconds a new connection has to send its hello before it is closed", "5"},
+           {"idle-timeout-s", "S",
+            "wall seconds a connected robot may send nothing before it is closed (a robot "
+            "sends a motor command every SPI cycle)",
+            "10"},
            {"config", "FILE", "text-format adea.proto.Config (world and sim parts used)", ""},
            {"set", "PATH=VALUE", "override one config field, e.g. world.ir_range_mm=200", "", true},
        },

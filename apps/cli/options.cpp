@@ -69,6 +69,24 @@ std::optional<unsigned long long> ParsedOptions::get_u64(const std::string& name
   return v;
 }
 
+std::optional<double> ParsedOptions::get_double(const std::string& name, double min,
+                                                double max) const {
+  const auto text = get(name);
+  if (!text) {
+    return std::nullopt;
+  }
+  double v = 0;
+  const auto* end = text->data() + text->size();
+  const auto [ptr, ec] = std::from_chars(text->data(), end, v);
+  if (ec != std::errc() || ptr != end || !(v >= min && v <= max)) {
+    std::ostringstream range;
+    range << "[" << min << ", " << max << "]";
+    throw UsageError("--" + name + ": expected a number in " + range.str() + ", got '" + *text +
+                     "'");
+  }
+  return v;
+}
+
 ParsedOptions parse_options(const CommandSpec& spec, const std::vector<std::string>& args) {
   ParsedOptions out;
   out.spec_ = &spec;

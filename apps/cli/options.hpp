@@ -50,6 +50,8 @@ public:
   // Typed access; a value that does not parse is a UsageError naming the option.
   std::optional<long long> get_int(const std::string& name, long long min, long long max) const;
   std::optional<unsigned long long> get_u64(const std::string& name) const;
+  // A finite decimal number in [min, max] (a duration in seconds, a rate).
+  std::optional<double> get_double(const std::string& name, double min, double max) const;
 
 private:
   friend ParsedOptions parse_options(const CommandSpec&, const std::vector<std::string>&);
