@@ -16,6 +16,16 @@ SpidevBackend::SpidevBackend(std::unique_ptr<SpiDevice> device, std::size_t tx_q
   }
 }
 
+SpidevBackend::~SpidevBackend() {
+  try {
+    if (!stopped_) {
+      exchange(proto::MotorCommand{});
+    }
+  } catch (const std::exception&) {
+    // The device failed: nothing more can reach the motors.
+  }
+}
+
 proto::SensorFrame SpidevBackend::exchange(const proto::MotorCommand& command) {
   std::lock_guard lock(mutex_);
   frame::Command c;
@@ -33,6 +43,7 @@ proto::SensorFrame SpidevBackend::exchange(const proto::MotorCommand& command) {
   const frame::Words out = frame::encode_command(c);
   frame::Words in{};
   device_->transfer(out.data(), in.data(), frame::kTransferWords);
+  stopped_ = c.left_steps_s == 0 && c.right_steps_s == 0;
   const auto reply = frame::decode_reply(in);
   if (!reply) {
     ++bad_crc_;

@@ -23,6 +23,11 @@ public:
   // At most `tx_queue` genes wait for the transmitter; older ones are dropped first (the
   // transceiver sends continuously, so a newer gene is worth more than an old one).
   explicit SpidevBackend(std::unique_ptr<SpiDevice> device, std::size_t tx_queue = 4);
+  // Sends a zero-speed frame unless the last one sent was: however the program ends (an
+  // exception unwinding included), the e-puck is not left driving on its last command.
+  ~SpidevBackend() override;
+  SpidevBackend(const SpidevBackend&) = delete;
+  SpidevBackend& operator=(const SpidevBackend&) = delete;
 
   proto::SensorFrame exchange(const proto::MotorCommand& command) override;
   void send(const proto::GenePacket& packet) override;
@@ -41,6 +46,7 @@ private:
   std::uint64_t sequence_ = 0;
   proto::SensorFrame last_;
   std::uint64_t bad_crc_ = 0, good_ = 0;
+  bool stopped_ = true; // the last command sent was zero speed (or none was sent)
 };
 
 } // namespace adea::hal

@@ -1,20 +1,29 @@
 // adea-robot: one robot's actor group (GA, simulation pool, SPI driver, IR transceiver) on the
 // real clock, for a physical e-puck (--hal spidev:...) or a remote world (--hal tcp:...).
 // Links no world code: the world is whatever is on the other side of the hal.
+//
+// Every way out sends a zero-speed frame through the SpiBus first, once no actor can drive it:
+// generations done, a signal (SIGINT, SIGTERM, SIGHUP), an actor's failure (a database error),
+// a world lost for good. Exit 0 only when the robot stopped as asked with its world (or its
+// e-puck) still there; 1 for a failure at run time; 2 for bad input.
 #include <google/protobuf/text_format.h>
+#include <signal.h>
 
+#include <chrono>
 #include <cstdio>
 #include <exception>
+#include <mutex>
+#include <optional>
 #include <string>
 #include <vector>
 
-#include "results/recorder.hpp"
-#include "results/results_db.hpp"
-#include "robot/robot_group.hpp"
 #include "apps/cli/config_loader.hpp"
 #include "apps/cli/options.hpp"
 #include "apps/cli/stop_signals.hpp"
 #include "apps/robot/robot_hal.hpp"
+#include "results/recorder.hpp"
+#include "results/results_db.hpp"
+#include "robot/robot_group.hpp"
 #include "sim/config_error.hpp"
 #include "sim/model.hpp"
 #include "sim/world_physics.hpp"
@@ -22,13 +31,17 @@
 namespace {
 
 using namespace adea;
+using cli::StopSignals;
 
 const cli::CommandSpec& spec() {
   static const cli::CommandSpec s{
       "adea-robot",
       "Run one robot: its GA, embedded simulator, SPI driver and IR transceiver on the real "
-      "clock, talking to an e-puck over Linux spidev or to an `adea world` over TCP. SIGINT or "
-      "SIGTERM stops the motors (a zero-speed frame) and exits 0.",
+      "clock, talking to an e-puck over Linux spidev or to an `adea world` over TCP. Every "
+      "way it ends sends a zero-speed frame first. SIGINT, SIGTERM or SIGHUP stop it (exit 0, "
+      "or 1 if its world is lost at that moment). A lost world is reconnected with back-off "
+      "(the GA goes on meanwhile; SPI and IR are paused) for --reconnect-s, then exit 1. "
+      "Exit 1 for any failure at run time, 2 for bad input.",
       {
           {"id", "K", "this robot's id (its random streams and its body in a world)", "0"},
           {"hal", "BACKEND", "spidev:/dev/spidevB.C (an e-puck) or tcp:HOST:PORT (adea world)", ""},
@@ -44,58 +57,151 @@ const cli::CommandSpec& spec() {
           {"set", "PATH=VALUE", "override one config field, e.g. sim.evaluation_steps=500", "",
            true},
           {"quiet", "", "no line per generation on stdout", ""},
+          {"connect-s", "S", "tcp: seconds to reach the world at start, retrying; then exit 1",
+           "10"},
+          {"reconnect-s", "S",
+           "tcp: seconds to regain a lost world, retrying with back-off; then exit 1 (0: exit 1 "
+           "at once)",
+           "30"},
+          {"world-timeout-s", "S",
+           "tcp: a handshake must end, and the world must send something, within S seconds "
+           "(at least 3 of its ticks), or the attempt fails / the world is lost",
+           "5"},
       },
       {}};
   return s;
 }
 
-using cli::StopSignals;
+// What the command line asks for, every value checked (exit 2) before anything starts.
+struct RobotSettings {
+  std::uint32_t id = 0;
+  std::uint32_t generations = 0;
+  std::uint64_t seed = 1;
+  unsigned threads = 0;
+  bool paced = false;
+  bool quiet = false;
+  app::HalSpec hal;
+  proto::Config config;
+  std::shared_ptr<const sim::Model> model;
+  sim::GaParams ga;
+  sim::RobotTiming timing;
+  hal::TcpOptions tcp; // its timeouts; the hooks are set where the robot runs
+  std::optional<std::string> out;
+};
 
-int run(const cli::ParsedOptions& options, StopSignals& signals) {
-  const auto id = static_cast<std::uint32_t>(*options.get_int("id", 0, 1000000));
-  const auto generations =
-      static_cast<std::uint32_t>(*options.get_int("generations", 0, 100000000));
-  const auto seed = *options.get_u64("seed");
-  const auto threads = static_cast<unsigned>(*options.get_int("threads", 0, 1024));
-  const auto hal_spec = options.get("hal");
-  if (!hal_spec) {
+std::chrono::milliseconds seconds_option(const cli::ParsedOptions& options, const std::string& name,
+                                         double min) {
+  const double s = *options.get_double(name, min, 86400);
+  return std::chrono::milliseconds(static_cast<long long>(s * 1000.0 + 0.5));
+}
+
+RobotSettings read_settings(const cli::ParsedOptions& options) {
+  RobotSettings s;
+  s.id = static_cast<std::uint32_t>(*options.get_int("id", 0, 1000000));
+  s.generations = static_cast<std::uint32_t>(*options.get_int("generations", 0, 100000000));
+  s.seed = *options.get_u64("seed");
+  s.threads = static_cast<unsigned>(*options.get_int("threads", 0, 1024));
+  s.quiet = options.has("quiet");
+  const auto hal_text = options.get("hal");
+  if (!hal_text) {
     throw cli::UsageError("--hal is required: spidev:/dev/spidevB.C or tcp:HOST:PORT");
   }
-  proto::Config config = cli::load_config(options.get("config"), options.all("set"));
-  const bool paced = options.has("sim-rate");
-  if (paced) {
+  s.hal = app::parse_hal_spec(*hal_text);
+  s.tcp.connect_timeout = seconds_option(options, "connect-s", 0.001);
+  s.tcp.reconnect_timeout = seconds_option(options, "reconnect-s", 0);
+  s.tcp.world_timeout = seconds_option(options, "world-timeout-s", 0.01);
+  s.config = cli::load_config(options.get("config"), options.all("set"));
+  s.paced = options.has("sim-rate");
+  if (s.paced) {
     const auto rate = *options.get_int("sim-rate", 1, 100000000);
-    config.mutable_ga()->set_sim_rate_steps_per_s(static_cast<float>(rate));
+    s.config.mutable_ga()->set_sim_rate_steps_per_s(static_cast<float>(rate));
   }
-  const auto model = std::make_shared<const sim::Model>(sim::make_model(config.sim()));
-  const sim::GaParams ga = sim::make_ga_params(config.ga());
+  s.model = std::make_shared<const sim::Model>(sim::make_model(s.config.sim()));
+  s.ga = sim::make_ga_params(s.config.ga());
   // The robot's hardware figures live in WorldConfig (tick, wheel speed, gene timing), checked
   // as adea swarm checks them.
-  const sim::RobotTiming timing = sim::robot_timing(config.world());
-  const float tick_s = timing.tick_s;
-  const float gene_period_s = timing.ir_gene_period_s;
-  const int max_speed = timing.max_wheel_speed_steps_s;
+  s.timing = sim::robot_timing(s.config.world());
+  s.out = options.get("out");
+  return s;
+}
 
-  std::shared_ptr<results::ResultsDb> db;
-  if (const auto out = options.get("out")) {
-    db = std::make_shared<results::ResultsDb>(results::ResultsDb::open(*out));
-    std::string config_text;
-    google::protobuf::TextFormat::PrintToString(config, &config_text);
-    db->set_meta("config", config_text);
-    db->set_meta("seed", std::to_string(seed));
-    db->set_meta("robot", std::to_string(id));
-    db->set_meta("hal", *hal_spec);
-    db->set_meta("clock", "real");
-    db->commit();
+// --out DIR: the results database with its meta rows, or none without --out.
+std::shared_ptr<results::ResultsDb> open_results(const RobotSettings& s) {
+  if (!s.out) {
+    return nullptr;
+  }
+  auto db = std::make_shared<results::ResultsDb>(results::ResultsDb::open(*s.out));
+  std::string config_text;
+  google::protobuf::TextFormat::PrintToString(s.config, &config_text);
+  db->set_meta("config", config_text);
+  db->set_meta("seed", std::to_string(s.seed));
+  db->set_meta("robot", std::to_string(s.id));
+  db->set_meta("hal", s.hal.text);
+  db->set_meta("clock", "real");
+  db->commit();
+  return db;
+}
+
+// Forwards a stop request (a signal, a world given up) to the runtime of the moment, or to the
+// next one attached if none runs yet.
+class StopRelay {
+public:
+  void request() {
+    std::lock_guard lock(mutex_);
+    requested_ = true;
+    if (rt_ != nullptr) {
+      rt_->request_stop();
+    }
+  }
+  void attach(runtime::Runtime* rt) {
+    std::lock_guard lock(mutex_);
+    rt_ = rt;
+    if (rt_ != nullptr && requested_) {
+      rt_->request_stop();
+    }
   }
 
-  app::RobotHal hal = app::open_robot_hal(*hal_spec, id);
+private:
+  std::mutex mutex_;
+  runtime::Runtime* rt_ = nullptr;
+  bool requested_ = false;
+};
 
+// Sends the zero-speed frame and lets the hal go when it goes out of scope, whichever way,
+// unless stop() already did: the e-puck (or the world's body) is never left driving.
+class MotorsOff {
+public:
+  explicit MotorsOff(const app::RobotHal& hal) : hal_(hal) {}
+  MotorsOff(const MotorsOff&) = delete;
+  MotorsOff& operator=(const MotorsOff&) = delete;
+  ~MotorsOff() {
+    try {
+      stop();
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "adea-robot: stopping the motors failed: %s\n", e.what());
+    }
+  }
+  void stop() {
+    if (!done_) {
+      done_ = true;
+      hal_.stop_and_close();
+    }
+  }
+
+private:
+  const app::RobotHal& hal_;
+  bool done_ = false;
+};
+
+// Runs the robot's actor group until its generations are done or a stop is requested. No actor
+// is left when this returns, however it returns (it rethrows an actor's failure).
+void evolve(const RobotSettings& s, const app::RobotHal& hal,
+            const std::shared_ptr<results::ResultsDb>& db, StopRelay& relay) {
   runtime::RuntimeOptions ro;
   ro.clock = runtime::ClockKind::real_time;
-  ro.threads = threads;
+  ro.threads = s.threads;
   runtime::Runtime rt(ro);
-  const bool quiet = options.has("quiet");
+  const bool quiet = s.quiet;
   const auto recorder = rt.spawn("recorder", [&] {
     return std::make_unique<results::Recorder>(results::RecorderConfig{
         db, 0, 1, [quiet](const proto::GenerationReport& r) {
@@ -107,33 +213,59 @@ int run(const cli::ParsedOptions& options, StopSignals& signals) {
         }});
   });
   robot::RobotGroupConfig rc;
-  rc.robot = id;
-  rc.seed = seed;
-  rc.model = model;
-  rc.ga = ga;
-  rc.generations = generations;
-  rc.pace_by_cost = paced;
+  rc.robot = s.id;
+  rc.seed = s.seed;
+  rc.model = s.model;
+  rc.ga = s.ga;
+  rc.generations = s.generations;
+  rc.pace_by_cost = s.paced;
   rc.jobs_per_generation = static_cast<int>(rt.threads()); // the process's only robot
   rc.bus = hal.bus;
   rc.link = hal.link;
-  rc.max_wheel_speed_steps_s = max_speed;
-  rc.tick = runtime::from_seconds(tick_s);
-  rc.gene_period = runtime::from_seconds(gene_period_s);
+  rc.max_wheel_speed_steps_s = s.timing.max_wheel_speed_steps_s;
+  rc.tick = runtime::from_seconds(s.timing.tick_s);
+  rc.gene_period = runtime::from_seconds(s.timing.ir_gene_period_s);
   rc.recorder = recorder;
   const auto group = robot::spawn_robot_group(rt, rc);
   rt.send(group.ga, proto::StartEvolution{});
 
-  signals.watch([&rt] { rt.request_stop(); });
+  struct Detach { // before rt goes, whichever way
+    StopRelay& relay;
+    ~Detach() { relay.attach(nullptr); }
+  } detach{relay};
+  relay.attach(&rt);
   rt.run_until_quiescent();
   rt.shutdown(); // no actor can drive the wheels after this
-  // Motors first: the last frame the e-puck (or the world) sees says stand still.
-  hal.bus->exchange(proto::MotorCommand{});
-  const std::string hal_stats = hal.stats(); // before close: "lost" must mean lost while running
-  hal.close();
+}
+
+int run(const cli::ParsedOptions& options, StopSignals& signals) {
+  RobotSettings s = read_settings(options);
+  StopRelay relay;
+  signals.watch();
+  const StopSignals::Hook on_signal = signals.also_call([&relay] { relay.request(); });
+  s.tcp.cancelled = [&signals] { return signals.signalled() != 0; };
+  s.tcp.on_failure = [&relay](const std::string&) { relay.request(); };
+
+  const auto db = open_results(s);
+  std::optional<app::RobotHal> hal;
+  try {
+    hal = app::open_robot_hal(s.hal, s.id, s.tcp);
+  } catch (const hal::Interrupted& e) {
+    throw std::runtime_error(std::string(e.what()) + " (signal)");
+  }
+  MotorsOff motors_off(*hal);
+  evolve(s, *hal, db, relay);
+  // Read before closing: "lost" must mean lost while running, not closed by us.
+  const std::string hal_stats = hal->stats();
+  const std::optional<std::string> failure = hal->failure();
+  motors_off.stop();
   if (db) {
     db->commit();
   }
-  std::fprintf(stderr, "adea-robot %u: stopped (%s), motors at zero; %s\n", id,
+  if (failure) {
+    throw std::runtime_error(*failure + "; motors at zero");
+  }
+  std::fprintf(stderr, "adea-robot %u: stopped (%s), motors at zero; %s\n", s.id,
                signals.signalled() != 0 ? "signal" : "generations done", hal_stats.c_str());
   return 0;
 }
@@ -142,6 +274,8 @@ int run(const cli::ParsedOptions& options, StopSignals& signals) {
 
 int main(int argc, char** argv) {
   StopSignals signals; // before any thread exists, so that every thread inherits the mask
+  // A closed stdout (`adea-robot | head`) must fail a write, not kill the robot mid-drive.
+  ::signal(SIGPIPE, SIG_IGN);
   return cli::run_command(spec(), "", {argv + 1, argv + argc},
                           [&](const cli::ParsedOptions& options) { return run(options, signals); });
 }

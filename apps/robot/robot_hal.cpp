@@ -2,43 +2,68 @@
 
 #include "apps/cli/options.hpp"
 #include "hal/spidev_backend.hpp"
-#include "hal/tcp_backend.hpp"
+
+#include <tuple>
 
 namespace adea::app {
 
-RobotHal open_robot_hal(const std::string& spec, std::uint32_t robot_id) {
+namespace {
+
+RobotHal open_spidev(const std::string& path) {
+  auto b = std::make_shared<hal::SpidevBackend>(std::make_unique<hal::LinuxSpiDevice>(path));
   RobotHal h;
-  if (spec.rfind("spidev:", 0) == 0) {
-    const std::string path = spec.substr(7);
-    if (path.empty()) {
-      throw cli::UsageError("--hal: expected spidev:/dev/spidevB.C, got '" + spec + "'");
+  h.bus = b;
+  h.link = b;
+  h.stop_and_close = [b] { b->exchange(proto::MotorCommand{}); };
+  h.stats = [b] {
+    return "spi frames " + std::to_string(b->good_frames()) + " good, " +
+           std::to_string(b->bad_crc_frames()) + " dropped for a bad CRC";
+  };
+  h.failure = [] { return std::optional<std::string>(); };
+  return h;
+}
+
+RobotHal open_tcp(const HalSpec& spec, std::uint32_t robot_id, hal::TcpOptions tcp) {
+  auto b = std::make_shared<hal::TcpBackend>(spec.host, spec.port, robot_id, std::move(tcp));
+  RobotHal h;
+  h.bus = b;
+  h.link = b;
+  h.stop_and_close = [b] { b->close(); };
+  h.stats = [b] {
+    return std::string("world connection ") + (b->connected() ? "up" : "lost") + ", " +
+           std::to_string(b->reconnections()) + " reconnections";
+  };
+  h.failure = [b] { return b->failure(); };
+  return h;
+}
+
+} // namespace
+
+HalSpec parse_hal_spec(const std::string& text) {
+  HalSpec s;
+  s.text = text;
+  if (text.rfind("spidev:", 0) == 0) {
+    s.spidev_path = text.substr(7);
+    if (s.spidev_path.empty()) {
+      throw cli::UsageError("--hal: expected spidev:/dev/spidevB.C, got '" + text + "'");
     }
-    auto b = std::make_shared<hal::SpidevBackend>(std::make_unique<hal::LinuxSpiDevice>(path));
-    h.bus = b;
-    h.link = b;
-    h.close = [] {};
-    h.stats = [b] {
-      return "spi frames " + std::to_string(b->good_frames()) + " good, " +
-             std::to_string(b->bad_crc_frames()) + " dropped for a bad CRC";
-    };
-    return h;
+    return s;
   }
-  if (spec.rfind("tcp:", 0) == 0) {
-    std::pair<std::string, std::uint16_t> where;
+  if (text.rfind("tcp:", 0) == 0) {
     try {
-      where = hal::parse_host_port(spec.substr(4));
+      std::tie(s.host, s.port) = hal::parse_host_port(text.substr(4));
     } catch (const std::invalid_argument& e) {
       throw cli::UsageError(std::string("--hal: ") + e.what());
     }
-    auto b = std::make_shared<hal::TcpBackend>(where.first, where.second, robot_id);
-    h.bus = b;
-    h.link = b;
-    h.close = [b] { b->close(); };
-    h.stats = [b] { return std::string("world connection ") + (b->connected() ? "up" : "lost"); };
-    return h;
+    return s;
   }
-  throw cli::UsageError("--hal: expected spidev:/dev/spidevB.C or tcp:HOST:PORT, got '" + spec +
+  throw cli::UsageError("--hal: expected spidev:/dev/spidevB.C or tcp:HOST:PORT, got '" + text +
                         "'");
+}
+
+RobotHal open_robot_hal(const HalSpec& spec, std::uint32_t robot_id, hal::TcpOptions tcp) {
+  return spec.spidev_path.empty() ? open_tcp(spec, robot_id, std::move(tcp))
+                                  : open_spidev(spec.spidev_path);
 }
 
 } // namespace adea::app

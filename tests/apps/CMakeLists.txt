@@ -7,6 +7,6 @@ adea_add_test(test_experiment LABELS apps scenario LIBS adea_experiment SQLite::
 add_dependencies(test_experiment adea)
 
 # adea world + 4 adea-robot processes on loopback.
-adea_add_test(test_robot_processes LABELS apps scenario LIBS adea_proto SQLite::SQLite3
+adea_add_test(test_robot_processes LABELS apps scenario LIBS adea_hal SQLite::SQLite3
   SOURCES robot_processes_test.cpp)
 add_dependencies(test_robot_processes adea adea-robot)

@@ -1,23 +1,34 @@
 // End to end, one robot per process: `adea world` and 4 `adea-robot` on loopback. Genes sent by
 // one process are received and injected by another; a robot killed with SIGKILL leaves the world
-// and the others running, and a new process with its id gets its body back. Every process
-// started here is in one process group, killed on teardown, and dies with the test (PDEATHSIG).
+// and the others running, and a new process with its id gets its body back. Then every way a
+// robot can end: a signal while it is still connecting, a world that never answers, a world
+// that goes and comes back (or does not), a robot frozen by SIGSTOP, a database that fails
+// mid-run (the last motor command must be zero), bad timeouts. Every process started here is in
+// one process group, killed on teardown, and dies with the test (PDEATHSIG).
 #include <fcntl.h>
 #include <gtest/gtest.h>
 #include <poll.h>
 #include <signal.h>
 #include <sqlite3.h>
 #include <sys/prctl.h>
+#include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <atomic>
 #include <chrono>
 #include <cstdlib>
 #include <fstream>
+#include <functional>
+#include <future>
+#include <optional>
 #include <sstream>
 #include <string>
 #include <thread>
 #include <vector>
+
+#include "run_adea.hpp"
+#include "tests/world/raw_client.hpp"
 
 namespace {
 
@@ -77,8 +88,9 @@ protected:
   }
 
   // Starts `argv` in the test's process group, stdout to `stdout_fd` (or the log), stderr to
-  // DIR/<name>.log.
-  pid_t start(const std::string& name, std::vector<std::string> argv, int stdout_fd = -1) {
+  // DIR/<name>.log; `in_child` runs in the child just before exec.
+  pid_t start(const std::string& name, std::vector<std::string> argv, int stdout_fd = -1,
+              const std::function<void()>& in_child = {}) {
     const std::string log = dir_ + "/" + name + ".log";
     logs_.push_back(log);
     const pid_t parent = getpid();
@@ -97,6 +109,9 @@ protected:
         args.push_back(a.data());
       }
       args.push_back(nullptr);
+      if (in_child) {
+        in_child();
+      }
       execv(args[0], args.data());
       _exit(127);
     }
@@ -108,15 +123,25 @@ protected:
     return pid;
   }
 
-  // `adea world`, returning the port it printed on its first line.
-  int start_world() {
+  // `adea world`, returning the port it printed on its first line; `extra` arguments appended.
+  int start_world(const std::string& listen = "127.0.0.1:0",
+                  const std::vector<std::string>& extra = {}, const std::string& name = "world") {
     int fds[2];
     EXPECT_EQ(pipe(fds), 0);
-    start("world",
-          {std::string(ADEA_BIN_DIR) + "/adea", "world", "--listen", "127.0.0.1:0", "--robots", "4",
-           "--seed", "3", "--set", "world.ir_range_mm=2000", "--set",
-           "world.ir_loss_probability=0"},
-          fds[1]);
+    std::vector<std::string> argv = {std::string(ADEA_BIN_DIR) + "/adea",
+                                     "world",
+                                     "--listen",
+                                     listen,
+                                     "--robots",
+                                     "4",
+                                     "--seed",
+                                     "3",
+                                     "--set",
+                                     "world.ir_range_mm=2000",
+                                     "--set",
+                                     "world.ir_loss_probability=0"};
+    argv.insert(argv.end(), extra.begin(), extra.end());
+    world_pid_ = start(name, argv, fds[1]);
     close(fds[1]);
     std::string line;
     const auto deadline = Clock::now() + 20s;
@@ -137,12 +162,79 @@ protected:
     return colon == std::string::npos ? 0 : std::atoi(line.c_str() + colon + 1);
   }
 
-  pid_t start_robot(int id, int port, const std::string& out) {
-    return start(std::string("robot") + std::to_string(id) + "-" + out,
-                 {std::string(ADEA_BIN_DIR) + "/adea-robot", "--id", std::to_string(id), "--hal",
-                  std::string("tcp:127.0.0.1:") + std::to_string(port), "--out", dir_ + "/" + out,
-                  "--generations", "0", "--threads", "1", "--sim-rate", "4000", "--seed", "5",
-                  "--set", "sim.evaluation_steps=100", "--quiet"});
+  pid_t start_robot(int id, int port, const std::string& out,
+                    const std::vector<std::string>& extra = {},
+                    const std::function<void()>& in_child = {}) {
+    std::vector<std::string> argv = {std::string(ADEA_BIN_DIR) + "/adea-robot",
+                                     "--id",
+                                     std::to_string(id),
+                                     "--hal",
+                                     std::string("tcp:127.0.0.1:") + std::to_string(port),
+                                     "--out",
+                                     dir_ + "/" + out,
+                                     "--generations",
+                                     "0",
+                                     "--threads",
+                                     "1",
+                                     "--sim-rate",
+                                     "4000",
+                                     "--seed",
+                                     "5",
+                                     "--set",
+                                     "sim.evaluation_steps=100",
+                                     "--quiet"};
+    argv.insert(argv.end(), extra.begin(), extra.end());
+    return start(std::string("robot") + std::to_string(id) + "-" + out, argv, -1, in_child);
+  }
+
+  // The exit status of `p` if it ends within `timeout`.
+  std::optional<int> wait_exit(pid_t p, std::chrono::milliseconds timeout) {
+    int status = 0;
+    for (const auto end = Clock::now() + timeout; Clock::now() < end;) {
+      if (waitpid(p, &status, WNOHANG) == p) {
+        return status;
+      }
+      std::this_thread::sleep_for(10ms);
+    }
+    return std::nullopt;
+  }
+
+  // What process `name` wrote on stderr so far.
+  std::string log_of(const std::string& name) const {
+    std::ifstream in(dir_ + "/" + name + ".log");
+    std::stringstream s;
+    s << in.rdbuf();
+    return s.str();
+  }
+  bool eventually(const std::function<bool()>& done, std::chrono::milliseconds timeout) {
+    for (const auto end = Clock::now() + timeout; Clock::now() < end;) {
+      if (done()) {
+        return true;
+      }
+      std::this_thread::sleep_for(20ms);
+    }
+    return done();
+  }
+  std::size_t occurrences(const std::string& text, const std::string& what) const {
+    std::size_t n = 0;
+    for (auto at = text.find(what); at != std::string::npos; at = text.find(what, at + 1)) {
+      ++n;
+    }
+    return n;
+  }
+
+  // True once `p`'s main thread blocks SIGTERM: it has set up its signal handling, so a
+  // SIGTERM from now on is its to handle (before that, the default action would kill it).
+  static bool blocks_sigterm(pid_t p) {
+    std::ifstream status("/proc/" + std::to_string(p) + "/status");
+    std::string line;
+    while (std::getline(status, line)) {
+      if (line.rfind("SigBlk:", 0) == 0) {
+        const unsigned long long mask = std::stoull(line.substr(7), nullptr, 16);
+        return (mask >> (SIGTERM - 1) & 1) != 0;
+      }
+    }
+    return false;
   }
 
   std::string out(const std::string& name) const { return dir_ + "/" + name; }
@@ -150,6 +242,7 @@ protected:
   bool alive(pid_t p) { return waitpid(p, nullptr, WNOHANG) == 0; }
 
   std::string dir_;
+  pid_t world_pid_ = 0;
   pid_t group_ = 0;
   std::vector<pid_t> pids_;
   std::vector<std::string> logs_;
@@ -224,6 +317,163 @@ TEST_F(RobotProcesses, GenesCrossProcessesAndTheSwarmSurvivesAKilledRobot) {
   std::stringstream s;
   s << log.rdbuf();
   EXPECT_NE(s.str().find("motors at zero"), std::string::npos) << s.str();
+}
+
+TEST_F(RobotProcesses, ASignalStopsARobotStillConnectingWithinASecond) {
+  // Nobody listening (its connect is refused and retried), and a world that accepts and never
+  // answers (its hello waits): default timeouts, so only the signal can end either in time.
+  std::uint16_t gone_port = 0;
+  {
+    adea::test::RawServer gone;
+    gone_port = gone.port();
+  }
+  adea::test::RawServer mute;
+  const pid_t refused = start_robot(0, gone_port, "refused");
+  const pid_t waiting = start_robot(1, mute.port(), "waiting");
+  ASSERT_TRUE(eventually([&] { return blocks_sigterm(refused) && blocks_sigterm(waiting); }, 10s));
+  std::this_thread::sleep_for(300ms); // well into its retries, or its wait for a welcome
+  kill(refused, SIGTERM);
+  kill(waiting, SIGTERM);
+  const auto refused_status = wait_exit(refused, 1500ms);
+  const auto waiting_status = wait_exit(waiting, 1500ms);
+  ASSERT_TRUE(refused_status) << "ignored SIGTERM while retrying its connect";
+  ASSERT_TRUE(waiting_status) << "ignored SIGTERM while waiting for the welcome";
+  for (const int status : {*refused_status, *waiting_status}) {
+    EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 1) << "status " << status;
+  }
+  EXPECT_NE(log_of("robot0-refused").find("stopped before the world answered"), std::string::npos)
+      << log_of("robot0-refused");
+  EXPECT_NE(log_of("robot1-waiting").find("stopped before the world answered"), std::string::npos)
+      << log_of("robot1-waiting");
+}
+
+TEST_F(RobotProcesses, AWorldThatNeverAnswersFailsTheRobotInTime) {
+  adea::test::RawServer mute;
+  const pid_t robot =
+      start_robot(0, mute.port(), "mute", {"--connect-s", "1", "--world-timeout-s", "0.3"});
+  const auto status = wait_exit(robot, 5s);
+  ASSERT_TRUE(status) << "still waiting for a world that never answers";
+  EXPECT_TRUE(WIFEXITED(*status) && WEXITSTATUS(*status) == 1) << "status " << *status;
+  EXPECT_NE(log_of("robot0-mute").find("no answer within"), std::string::npos)
+      << log_of("robot0-mute");
+}
+
+TEST_F(RobotProcesses, ARobotRegainsARestartedWorldAndGivesUpOnAGoneOne) {
+  const int port = start_world();
+  ASSERT_GT(port, 0);
+  const pid_t first_world = world_pid_;
+  const pid_t patient = start_robot(0, port, "r0"); // the default 30 s to regain its world
+  const pid_t hasty = start_robot(1, port, "r1", {"--reconnect-s", "1.5"});
+  ASSERT_TRUE(eventually([&] { return count(out("r0"), "generations") > 0; }, 15s));
+
+  kill(first_world, SIGKILL);
+  ASSERT_TRUE(eventually(
+      [&] { return log_of("robot0-r0").find("connection lost") != std::string::npos; }, 3s));
+  const std::string listen = "127.0.0.1:" + std::to_string(port);
+  ASSERT_EQ(start_world(listen, {}, "world2"), port);
+  EXPECT_TRUE(eventually(
+      [&] {
+        return log_of("robot0-r0").find("reconnected after") != std::string::npos &&
+               log_of("robot1-r1").find("reconnected after") != std::string::npos;
+      },
+      3s))
+      << log_of("robot0-r0") << log_of("robot1-r1");
+  EXPECT_NE(log_of("world2").find("robot 0 connected"), std::string::npos) << log_of("world2");
+  const long long generations = count(out("r0"), "generations");
+  EXPECT_TRUE(eventually([&] { return count(out("r0"), "generations") > generations; }, 5s));
+  EXPECT_TRUE(alive(patient));
+
+  // This time the world stays away: robot 1 exits 1 once its 1.5 s are up.
+  kill(world_pid_, SIGKILL);
+  const auto status = wait_exit(hasty, 5s);
+  ASSERT_TRUE(status) << "the robot went on without its world";
+  EXPECT_TRUE(WIFEXITED(*status) && WEXITSTATUS(*status) == 1) << "status " << *status;
+  EXPECT_NE(log_of("robot1-r1").find("not regained within 1.5 s"), std::string::npos)
+      << log_of("robot1-r1");
+  EXPECT_TRUE(alive(patient)); // still trying
+}
+
+TEST_F(RobotProcesses, AFrozenRobotIsDroppedByTheWorldAndComesBackWhenItThaws) {
+  const int port = start_world("127.0.0.1:0", {"--speed", "1000", "--idle-timeout-s", "0.5"});
+  ASSERT_GT(port, 0);
+  const pid_t robot = start_robot(2, port, "frozen");
+  ASSERT_TRUE(eventually(
+      [&] { return log_of("world").find("robot 2 connected") != std::string::npos; }, 15s));
+  kill(robot, SIGSTOP);
+  EXPECT_TRUE(
+      eventually([&] { return log_of("world").find("robot 2 from") != std::string::npos; }, 5s))
+      << log_of("world");
+  EXPECT_TRUE(alive(world_pid_)) << "adea world died";
+  kill(robot, SIGCONT);
+  EXPECT_TRUE(eventually(
+      [&] { return log_of("robot2-frozen").find("reconnected after") != std::string::npos; }, 5s))
+      << log_of("robot2-frozen");
+  EXPECT_EQ(occurrences(log_of("world"), "robot 2 connected"), 2u) << log_of("world");
+  kill(robot, SIGTERM);
+  const auto status = wait_exit(robot, 5s);
+  ASSERT_TRUE(status);
+  EXPECT_TRUE(WIFEXITED(*status) && WEXITSTATUS(*status) == 0) << "status " << *status;
+  EXPECT_TRUE(alive(world_pid_)) << "adea world died";
+}
+
+TEST_F(RobotProcesses, AFailedDatabaseStopsTheMotorsAndExits1) {
+  adea::test::RawServer world;
+  // The robot's files may not grow past 192 KiB: its database fails after a few generations
+  // (SQLite: a disk I/O error), with the motors long since driven by an instantiated genome.
+  const pid_t robot = start_robot(0, world.port(), "full", {}, [] {
+    signal(SIGXFSZ, SIG_IGN); // a write past the limit fails (EFBIG) instead of killing
+    const rlimit limit{192 * 1024, 192 * 1024};
+    setrlimit(RLIMIT_FSIZE, &limit);
+  });
+  auto conn = world.welcome();
+  ASSERT_TRUE(conn->connected());
+  std::vector<adea::proto::MotorCommand> commands;
+  auto next_frame = Clock::now();
+  for (const auto end = Clock::now() + 15s; Clock::now() < end;) {
+    if (Clock::now() >= next_frame) { // a world's frame every 40 ms, as a live world would
+      adea::proto::WorldToRobot f;
+      f.mutable_frame()->mutable_proximity()->Resize(8, 0);
+      conn->send(f);
+      next_frame += 40ms;
+    }
+    adea::proto::RobotToWorld m;
+    if (conn->read_any(m, 20ms)) {
+      if (m.has_motor()) {
+        commands.push_back(m.motor());
+      }
+    } else if (conn->closed_by_server(1ms)) {
+      break;
+    }
+  }
+  const auto status = wait_exit(robot, 5s);
+  ASSERT_TRUE(status);
+  EXPECT_TRUE(WIFEXITED(*status) && WEXITSTATUS(*status) == 1) << "status " << *status;
+  EXPECT_NE(log_of("robot0-full").find("results database"), std::string::npos)
+      << log_of("robot0-full");
+  bool drove = false;
+  for (const auto& c : commands) {
+    drove = drove || c.left_steps_s() != 0 || c.right_steps_s() != 0;
+  }
+  EXPECT_TRUE(drove) << "the database failed before the robot drove: the test shows nothing";
+  ASSERT_FALSE(commands.empty());
+  EXPECT_EQ(commands.back().left_steps_s(), 0);
+  EXPECT_EQ(commands.back().right_steps_s(), 0);
+}
+
+TEST(RobotOptions, BadTimeoutsAndCapsAreRefusedWithExit2NamingThem) {
+  using adea::test_support::run_program;
+  for (const std::string bad : {"--reconnect-s -1", "--connect-s nan", "--world-timeout-s 0",
+                                "--connect-s 1e9", "--reconnect-s abc"}) {
+    const auto r = run_program("adea-robot", "--hal tcp:127.0.0.1:1 " + bad);
+    EXPECT_EQ(r.status, 2) << bad << ": " << r.out;
+    EXPECT_NE(r.out.find(bad.substr(0, bad.find(' '))), std::string::npos) << r.out;
+  }
+  for (const std::string bad : {"--max-connections 0", "--handshake-timeout-s inf",
+                                "--idle-timeout-s -2", "--handshake-timeout-s 1s"}) {
+    const auto r = run_program("adea", "world --listen 127.0.0.1:0 " + bad);
+    EXPECT_EQ(r.status, 2) << bad << ": " << r.out;
+    EXPECT_NE(r.out.find(bad.substr(0, bad.find(' '))), std::string::npos) << r.out;
+  }
 }
 
 } // namespace

@@ -1,3 +1,4 @@
-# hal/: the SPI frame codec, the spidev backend against a fake e-puck, the TCP wire framing.
+# hal/: the SPI frame codec, the spidev backend against a fake e-puck, the TCP wire framing,
+# the TCP backend against a fake world.
 adea_add_test(test_hal LABELS hal unit LIBS adea_hal
-  SOURCES spi_frame_test.cpp spidev_backend_test.cpp wire_codec_test.cpp)
+  SOURCES spi_frame_test.cpp spidev_backend_test.cpp wire_codec_test.cpp tcp_backend_test.cpp)

@@ -133,3 +133,31 @@ TEST(SpidevBackend, AStopFrameIsZeroSpeed) {
   EXPECT_EQ(d->right_steps_s, 0);
   EXPECT_NE(d->flags & f::kSetMotor, 0);
 }
+
+// However the program ends, the e-puck is not left on its last command: the backend sends a
+// zero-speed frame when it goes, an exception unwinding past it included.
+TEST(SpidevBackend, GoingAwayAfterADrivingCommandSendsAStopFrame) {
+  std::vector<f::Words> sent;
+  try {
+    SpidevBackend backend(std::make_unique<FakeEpuck>(&sent));
+    backend.exchange(speeds(300, 300));
+    throw std::runtime_error("a database error, say");
+  } catch (const std::runtime_error&) {
+  }
+  ASSERT_EQ(sent.size(), 2u);
+  const auto last = f::decode_command(sent.back());
+  ASSERT_TRUE(last);
+  EXPECT_EQ(last->left_steps_s, 0);
+  EXPECT_EQ(last->right_steps_s, 0);
+  EXPECT_NE(last->flags & f::kSetMotor, 0);
+}
+
+TEST(SpidevBackend, NoSecondStopFrameWhenTheMotorsAreAlreadyStopped) {
+  std::vector<f::Words> sent;
+  {
+    SpidevBackend backend(std::make_unique<FakeEpuck>(&sent));
+    backend.exchange(speeds(300, 300));
+    backend.exchange(adea::proto::MotorCommand{}); // the program's own stop
+  }
+  EXPECT_EQ(sent.size(), 2u);
+}
