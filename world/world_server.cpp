@@ -36,7 +36,7 @@ std::chrono::steady_clock::duration wall(double seconds) {
 
 std::string seconds_text(double s) {
   char buf[32];
-  std::snprintf(buf, sizeof buf, "%g s", s);
+  std::snprintf(buf, sizeof buf, "%.3g s", s);
   return buf;
 }
 
