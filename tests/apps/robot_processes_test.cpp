@@ -390,7 +390,15 @@ TEST_F(RobotProcesses, ARobotRegainsARestartedWorldAndGivesUpOnAGoneOne) {
   EXPECT_TRUE(WIFEXITED(*status) && WEXITSTATUS(*status) == 1) << "status " << *status;
   EXPECT_NE(log_of("robot1-r1").find("not regained within 1.5 s"), std::string::npos)
       << log_of("robot1-r1");
-  EXPECT_TRUE(alive(patient)); // still trying
+  // Robot 0 is still trying; a signal stops it within a second, exit 1: its world is lost.
+  ASSERT_TRUE(alive(patient));
+  kill(patient, SIGTERM);
+  const auto patient_status = wait_exit(patient, 1500ms);
+  ASSERT_TRUE(patient_status) << "ignored SIGTERM while reconnecting";
+  EXPECT_TRUE(WIFEXITED(*patient_status) && WEXITSTATUS(*patient_status) == 1)
+      << "status " << *patient_status;
+  EXPECT_NE(log_of("robot0-r0").find("not regained yet; motors at zero"), std::string::npos)
+      << log_of("robot0-r0");
 }
 
 TEST_F(RobotProcesses, AFrozenRobotIsDroppedByTheWorldAndComesBackWhenItThaws) {
