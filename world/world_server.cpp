@@ -412,8 +412,8 @@ void WorldServer::hello(const std::shared_ptr<Connection>& c, const proto::Robot
   welcome.mutable_welcome()->set_robots(config_.robots);
   welcome.mutable_welcome()->set_tick_s(config_.params.tick_s);
   welcome.mutable_welcome()->set_speed(config_.speed);
-  send(c, welcome);
   log(LogKind::connected, "robot " + std::to_string(h.robot_id()) + " connected from " + c->peer);
+  send(c, welcome);
 }
 
 void WorldServer::transmit(const std::shared_ptr<Connection>& c, const proto::GenePacket& packet) {

@@ -364,7 +364,14 @@ TEST_F(RobotProcesses, ARobotRegainsARestartedWorldAndGivesUpOnAGoneOne) {
   const pid_t first_world = world_pid_;
   const pid_t patient = start_robot(0, port, "r0"); // the default 30 s to regain its world
   const pid_t hasty = start_robot(1, port, "r1", {"--reconnect-s", "1.5"});
-  ASSERT_TRUE(eventually([&] { return count(out("r0"), "generations") > 0; }, 15s));
+  ASSERT_TRUE(eventually(
+      [&] {
+        const std::string log = log_of("world");
+        return count(out("r0"), "generations") > 0 &&
+               log.find("robot 0 connected") != std::string::npos &&
+               log.find("robot 1 connected") != std::string::npos;
+      },
+      15s));
 
   kill(first_world, SIGKILL);
   ASSERT_TRUE(eventually(
@@ -378,7 +385,9 @@ TEST_F(RobotProcesses, ARobotRegainsARestartedWorldAndGivesUpOnAGoneOne) {
       },
       3s))
       << log_of("robot0-r0") << log_of("robot1-r1");
-  EXPECT_NE(log_of("world2").find("robot 0 connected"), std::string::npos) << log_of("world2");
+  EXPECT_TRUE(eventually(
+      [&] { return log_of("world2").find("robot 0 connected") != std::string::npos; }, 3s))
+      << log_of("world2");
   const long long generations = count(out("r0"), "generations");
   EXPECT_TRUE(eventually([&] { return count(out("r0"), "generations") > generations; }, 5s));
   EXPECT_TRUE(alive(patient));
@@ -416,7 +425,9 @@ TEST_F(RobotProcesses, AFrozenRobotIsDroppedByTheWorldAndComesBackWhenItThaws) {
   EXPECT_TRUE(eventually(
       [&] { return log_of("robot2-frozen").find("reconnected after") != std::string::npos; }, 5s))
       << log_of("robot2-frozen");
-  EXPECT_EQ(occurrences(log_of("world"), "robot 2 connected"), 2u) << log_of("world");
+  EXPECT_TRUE(
+      eventually([&] { return occurrences(log_of("world"), "robot 2 connected") == 2; }, 3s))
+      << log_of("world");
   kill(robot, SIGTERM);
   const auto status = wait_exit(robot, 5s);
   ASSERT_TRUE(status);
