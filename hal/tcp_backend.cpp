@@ -68,8 +68,9 @@ TcpBackend::TcpBackend(const std::string& host, std::uint16_t port, std::uint32_
     if (options_.cancelled && options_.cancelled()) {
       lock.unlock();
       io_.stop();
-      thread_.join();
-      throw Interrupted("world " + where_ + ": stopped before the world answered");
+      thread_.join(); // last_error_ is this thread's to read from now on
+      throw Interrupted("world " + where_ + ": stopped before the world answered" +
+                        (last_error_.empty() ? "" : " (last attempt: " + last_error_ + ")"));
     }
     start_cv_.wait_for(lock, std::chrono::milliseconds(100));
   }
@@ -281,9 +282,15 @@ void TcpBackend::give_up(const std::string& why) {
 }
 
 void TcpBackend::lost(const std::string& why) {
-  if (!connected_.exchange(false)) {
+  if (!connected_) {
     return;
   }
+  if (!closing_) {
+    // Before connected() says false, so that whoever sees it lost can read why.
+    std::lock_guard lock(mutex_);
+    down_ = "world " + where_ + " lost (" + why + "), not regained yet";
+  }
+  connected_ = false;
   ++attempt_;
   watchdog_.cancel();
   writes_.clear();
@@ -294,10 +301,6 @@ void TcpBackend::lost(const std::string& why) {
   }
   lost_reason_ = why;
   lost_at_ = Clock::now();
-  {
-    std::lock_guard lock(mutex_);
-    down_ = "world " + where_ + " lost (" + why + "), not regained yet";
-  }
   window_end_ = lost_at_ + options_.reconnect_timeout;
   last_error_ = why;
   if (options_.reconnect_timeout.count() <= 0) {

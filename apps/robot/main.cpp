@@ -11,6 +11,7 @@
 
 #include <chrono>
 #include <cstdio>
+#include <cstring>
 #include <exception>
 #include <mutex>
 #include <optional>
@@ -251,7 +252,9 @@ int run(const cli::ParsedOptions& options, StopSignals& signals) {
   try {
     hal = app::open_robot_hal(s.hal, s.id, s.tcp);
   } catch (const hal::Interrupted& e) {
-    throw std::runtime_error(std::string(e.what()) + " (signal)");
+    const int sig = signals.signalled();
+    throw std::runtime_error(std::string(strsignal(sig)) + " (signal " + std::to_string(sig) +
+                             "): " + e.what());
   }
   MotorsOff motors_off(*hal);
   evolve(s, *hal, db, relay);

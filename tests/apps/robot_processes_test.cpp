@@ -428,10 +428,12 @@ TEST_F(RobotProcesses, AFrozenRobotIsDroppedByTheWorldAndComesBackWhenItThaws) {
   EXPECT_TRUE(
       eventually([&] { return occurrences(log_of("world"), "robot 2 connected") == 2; }, 3s))
       << log_of("world");
-  kill(robot, SIGTERM);
+  kill(robot, SIGHUP); // its ssh session lost: a clean stop too, not death on the last command
   const auto status = wait_exit(robot, 5s);
   ASSERT_TRUE(status);
   EXPECT_TRUE(WIFEXITED(*status) && WEXITSTATUS(*status) == 0) << "status " << *status;
+  EXPECT_NE(log_of("robot2-frozen").find("stopped (signal), motors at zero"), std::string::npos)
+      << log_of("robot2-frozen");
   EXPECT_TRUE(alive(world_pid_)) << "adea world died";
 }
 
