@@ -2,6 +2,7 @@
 # Nothing above knows which one.
 adea_add_library(adea_hal
   epuck2_packet.cpp
+  frame.cpp
   i2c_device_linux.cpp
   pipuck_backend.cpp
   spi_device_linux.cpp

@@ -37,6 +37,24 @@ template <class M, class Add, class Has> void Recorder::row(Kind kind, M&& m, Ad
   });
 }
 
+void Recorder::record_reception(proto::Reception&& m) {
+  const std::uint64_t heard = receptions_heard_++;
+  if (config_.receptions_every == 0 || heard % config_.receptions_every != 0) {
+    return; // thinned out: neither written nor counted among the rows to skip
+  }
+  if (config_.time_offset_s != 0.0) {
+    m.set_t_s(m.t_s() + config_.time_offset_s);
+  }
+  row(
+      reception, std::move(m),
+      [](ResultsDb& db, std::uint32_t run, const proto::Reception& r) {
+        db.add_reception(run, r);
+      },
+      [](ResultsDb& db, std::uint32_t run, std::uint64_t nth, const proto::Reception& r) {
+        return db.has_reception(run, nth, r);
+      });
+}
+
 Recorder::Recorder(RecorderConfig config) : config_(std::move(config)) {
   if (config_.db && config_.write_in_background) {
     writer_ = std::make_unique<DbWriter>(config_.db);
@@ -77,23 +95,14 @@ Recorder::Recorder(RecorderConfig config) : config_(std::move(config)) {
       config_.on_generation(*report);
     }
   });
-  on<proto::Reception>([this, offset](proto::Reception&& m, runtime::Context&) {
-    const std::uint64_t heard = receptions_heard_++;
-    if (config_.receptions_every == 0 || heard % config_.receptions_every != 0) {
-      return; // thinned out: neither written nor counted among the rows to skip
+  // A batch is its receptions one by one (provisional: one write per reception).
+  on<proto::ReceptionBatch>([this](proto::ReceptionBatch&& m, runtime::Context&) {
+    for (auto& r : *m.mutable_receptions()) {
+      record_reception(std::move(r));
     }
-    if (offset != 0.0) {
-      m.set_t_s(m.t_s() + offset);
-    }
-    row(
-        reception, std::move(m),
-        [](ResultsDb& db, std::uint32_t run, const proto::Reception& r) {
-          db.add_reception(run, r);
-        },
-        [](ResultsDb& db, std::uint32_t run, std::uint64_t nth, const proto::Reception& r) {
-          return db.has_reception(run, nth, r);
-        });
   });
+  on<proto::Reception>(
+      [this](proto::Reception&& m, runtime::Context&) { record_reception(std::move(m)); });
   on<proto::Injection>([this, offset](proto::Injection&& m, runtime::Context&) {
     if (offset != 0.0) {
       m.set_t_s(m.t_s() + offset);

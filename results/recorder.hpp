@@ -79,6 +79,7 @@ private:
   std::uint64_t to_skip(Kind kind) const;
   // One row of `kind`: written (add(db, run, m)), or, replaying, checked (has(db, run, nth, m)).
   template <class M, class Add, class Has> void row(Kind kind, M&& m, Add add, Has has);
+  void record_reception(proto::Reception&& m);
   void skipped_generation();
   void begin_end(runtime::Context& ctx);
   void end_if_done(runtime::Context& ctx);

@@ -2,6 +2,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <iterator>
 
 #include "adea/records.pb.h"
 #include "robot/genome_codec.hpp"
@@ -41,7 +42,15 @@ sim::Genome CollectedGenome::take(const sim::Genome& own) {
 IrTransceiver::IrTransceiver(IrTransceiverConfig config) : config_(std::move(config)) {
   on<proto::Instantiate>([this](proto::Instantiate&& m, runtime::Context& ctx) {
     const bool first = !instantiated_;
+    if (world_polled_) {
+      schedule_until(ctx.now(), /*inclusive=*/false); // the genes sent before this instant
+    }
     instantiated_ = from_msg(m.genome());
+    if (world_polled_) {
+      // The same phases as on the timers below: the first gene now, or one gene_period on.
+      next_send_ = first ? ctx.now() : ctx.now() + config_.gene_period;
+      return;
+    }
     if (first) {
       // Broadcasting starts with the first instantiation, so each robot's transmit phase is set by
       // when its first generation ended: robots do not transmit in lockstep.
@@ -61,7 +70,9 @@ IrTransceiver::IrTransceiver(IrTransceiverConfig config) : config_(std::move(con
     });
   });
   on<proto::CollectRequest>([this](proto::CollectRequest&&, runtime::Context& ctx) {
-    receive(ctx); // what has arrived up to this instant counts
+    if (!world_polled_) {
+      receive(ctx); // what has arrived up to this instant counts (a world-polled one has it)
+    }
     proto::CollectedGenome answer;
     answer.set_any_new(collected_.any_new());
     answer.set_genes_heard(static_cast<std::uint32_t>(collected_.genes_heard()));
@@ -80,29 +91,76 @@ IrTransceiver::IrTransceiver(IrTransceiverConfig config) : config_(std::move(con
   });
 }
 
+IrTransceiver::~IrTransceiver() {
+  if (world_polled_) {
+    config_.link->poll_at_world_ticks({}); // the world must not call a transceiver that is gone
+  }
+}
+
 void IrTransceiver::started(runtime::Context& ctx) {
-  ctx.every(config_.receive_poll, [this](runtime::Context& c) { receive(c); });
+  hal::WorldIrPoll poll;
+  poll.transmitted = [this](runtime::Time now, std::vector<hal::TimedPacket>& out) {
+    schedule_until(now, /*inclusive=*/true);
+    out.insert(out.end(), std::make_move_iterator(pending_.begin()),
+               std::make_move_iterator(pending_.end()));
+    pending_.clear();
+  };
+  poll.heard = [this](runtime::Time now, const std::vector<proto::GenePacket>& heard,
+                      std::vector<proto::Reception>& kept) {
+    hear(runtime::to_seconds(now), heard, kept);
+  };
+  world_polled_ = config_.link->poll_at_world_ticks(std::move(poll));
+  if (!world_polled_) {
+    ctx.every(config_.receive_poll, [this](runtime::Context& c) { receive(c); });
+  }
+}
+
+proto::GenePacket IrTransceiver::next_packet() {
+  proto::GenePacket packet;
+  packet.set_index(cursor_);
+  packet.set_value((*instantiated_)[cursor_]);
+  cursor_ = (cursor_ + 1) % sim::kGenomeLength;
+  return packet;
 }
 
 void IrTransceiver::transmit_next() {
   if (!instantiated_) {
     return;
   }
-  proto::GenePacket packet;
-  packet.set_index(cursor_);
-  packet.set_value((*instantiated_)[cursor_]);
-  config_.link->send(packet);
-  cursor_ = (cursor_ + 1) % sim::kGenomeLength;
+  config_.link->send(next_packet());
+}
+
+void IrTransceiver::schedule_until(runtime::Time t, bool inclusive) {
+  if (!instantiated_) {
+    return;
+  }
+  while (next_send_ && (*next_send_ < t || (inclusive && *next_send_ == t))) {
+    pending_.push_back({runtime::to_seconds(*next_send_), next_packet()});
+    *next_send_ += config_.gene_period;
+  }
 }
 
 void IrTransceiver::receive(runtime::Context& ctx) {
   received_.clear();
   config_.link->receive(received_); // drained even when unheard, so that nothing piles up
+  kept_.clear();
+  hear(runtime::to_seconds(ctx.now()), received_, kept_);
+  if (kept_.empty()) {
+    return;
+  }
+  proto::ReceptionBatch batch; // one message for the poll's receptions
+  for (auto& r : kept_) {
+    *batch.add_receptions() = std::move(r);
+  }
+  ctx.send(config_.recorder, std::move(batch));
+}
+
+void IrTransceiver::hear(double now_s, const std::vector<proto::GenePacket>& heard,
+                         std::vector<proto::Reception>& kept) {
   if (!instantiated_) {
     return; // before the first instantiation nothing is collected
   }
-  const double now_s = runtime::to_seconds(ctx.now());
-  for (const auto& p : received_) {
+  for (const auto& p : heard) {
     // A malformed gene is noise.
     if (p.index() >= static_cast<std::uint32_t>(sim::kGenomeLength) ||
         !(std::fabs(p.value()) <= 1.0f)) {
@@ -110,13 +168,12 @@ void IrTransceiver::receive(runtime::Context& ctx) {
     }
     collected_.hear(p.index(), p.value(), p.sender(), now_s);
     if (config_.recorder) {
-      proto::Reception r;
+      proto::Reception& r = kept.emplace_back();
       r.set_t_s(now_s);
       r.set_sender(p.sender());
       r.set_receiver(config_.robot);
       r.set_gene_index(p.index());
       r.set_value(p.value());
-      ctx.send(config_.recorder, std::move(r));
     }
   }
 }

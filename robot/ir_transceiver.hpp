@@ -7,6 +7,14 @@
 // When the GA asks (CollectRequest) it answers with that genome, the genes never heard filled
 // from the robot's own instantiated genome, whether any gene arrived since the last answer, and
 // for each gene the robot it was last heard from and when (the lineage's record of transfers).
+//
+// On a link whose world polls it at its own ticks (IrLink::poll_at_world_ticks: the in-process
+// world under the virtual clock) it keeps no timers: its genes' sending instants follow the same
+// schedule (one every gene_period from the instantiation's phase), and the world takes, at each
+// tick, those begun by then, and hands it what was heard; the receptions it keeps go back to the
+// world, which sends the tick's together. A gene due at the very instant of a later
+// instantiation is not sent (on a timer it was cancelled or not, by the order of two events at
+// one instant).
 #include <array>
 #include <memory>
 #include <optional>
@@ -14,6 +22,7 @@
 #include "adea/robot.pb.h"
 #include "hal/ir_link.hpp"
 #include "runtime/actor.hpp"
+#include "runtime/time.hpp"
 #include "sim/controller.hpp"
 
 namespace adea::robot {
@@ -53,11 +62,21 @@ private:
 class IrTransceiver : public runtime::Actor {
 public:
   explicit IrTransceiver(IrTransceiverConfig config);
+  ~IrTransceiver() override;
   void started(runtime::Context& ctx) override;
 
 private:
+  // On its own timers: the next gene on the link, what the link received.
   void transmit_next();
   void receive(runtime::Context& ctx);
+  // The next gene's packet, the cursor moved on.
+  proto::GenePacket next_packet();
+  // What the transceiver keeps of `heard` at `now_s`, with a record each into `kept` if it has
+  // a recorder.
+  void hear(double now_s, const std::vector<proto::GenePacket>& heard,
+            std::vector<proto::Reception>& kept);
+  // World-polled: the genes scheduled before (or, inclusive, by) `t`, into pending_.
+  void schedule_until(runtime::Time t, bool inclusive);
 
   IrTransceiverConfig config_;
   std::optional<sim::Genome> instantiated_;
@@ -65,6 +84,10 @@ private:
   runtime::TimerId broadcast_ = 0;
   CollectedGenome collected_;
   std::vector<proto::GenePacket> received_;
+  std::vector<proto::Reception> kept_;
+  bool world_polled_ = false;
+  std::optional<runtime::Time> next_send_; // world-polled: the next gene's instant, if any
+  std::vector<hal::TimedPacket> pending_;  // world-polled: sent, not yet taken by the world
 };
 
 } // namespace adea::robot

@@ -9,19 +9,28 @@
 
 namespace adea::robot {
 
-std::array<float, sim::epuck::kControllerInputs> frame_activations(const proto::SensorFrame& frame,
+std::array<float, sim::epuck::kControllerInputs> frame_activations(const hal::Frame& frame,
                                                                    float full_scale_raw) {
   std::array<float, sim::epuck::kControllerInputs> activation{};
   for (int k = 0; k < sim::epuck::kControllerInputs; ++k) {
-    const int sensor = sim::epuck::kInputSensorIndex[k];
-    const float raw =
-        sensor < frame.proximity_size() ? static_cast<float>(frame.proximity(sensor)) : 0.0f;
+    const auto sensor = static_cast<std::uint32_t>(sim::epuck::kInputSensorIndex[k]);
+    const float raw = sensor < frame.readings ? static_cast<float>(frame.proximity[sensor]) : 0.0f;
     activation[static_cast<std::size_t>(k)] = sim::activation_of_raw(raw, full_scale_raw);
   }
   return activation;
 }
 
+std::array<float, sim::epuck::kControllerInputs> frame_activations(const proto::SensorFrame& frame,
+                                                                   float full_scale_raw) {
+  return frame_activations(hal::frame_of(frame), full_scale_raw);
+}
+
 DriveStep drive_step(const sim::Genome& genome, const proto::SensorFrame& frame,
+                     const SpiDriverConfig& config) {
+  return drive_step(genome, hal::frame_of(frame), config);
+}
+
+DriveStep drive_step(const sim::Genome& genome, const hal::Frame& frame,
                      const SpiDriverConfig& config) {
   const auto activation = frame_activations(frame, config.activation_full_scale_raw);
   DriveStep out;
@@ -29,21 +38,21 @@ DriveStep drive_step(const sim::Genome& genome, const proto::SensorFrame& frame,
     out.max_activation = std::max(out.max_activation, a);
   }
   out.wheels = sim::run_controller(genome, activation.data(), config.motor_bias);
-  out.command.set_left_steps_s(
-      static_cast<int>(std::lround(out.wheels.left * config.max_wheel_speed_steps_s)));
-  out.command.set_right_steps_s(
-      static_cast<int>(std::lround(out.wheels.right * config.max_wheel_speed_steps_s)));
+  out.command.left_steps_s =
+      static_cast<std::int32_t>(std::lround(out.wheels.left * config.max_wheel_speed_steps_s));
+  out.command.right_steps_s =
+      static_cast<std::int32_t>(std::lround(out.wheels.right * config.max_wheel_speed_steps_s));
   return out;
 }
 
 proto::MotorCommand drive(const sim::Genome& genome, const proto::SensorFrame& frame,
                           const SpiDriverConfig& config) {
-  return drive_step(genome, frame, config).command;
+  return hal::to_proto(drive_step(genome, frame, config).command);
 }
 
 InstantiationMeter::InstantiationMeter(const proto::Instantiate& what, std::uint32_t robot,
                                        double t_start_s, sim::FitnessReading reading,
-                                       const proto::WorldTruth* before)
+                                       const hal::Truth* before)
     : reading_(reading), fitness_(reading) {
   record_.set_robot(robot);
   record_.set_generation(what.generation());
@@ -55,14 +64,18 @@ InstantiationMeter::InstantiationMeter(const proto::Instantiate& what, std::uint
   }
 }
 
-void InstantiationMeter::cycle(const DriveStep& step, const proto::SensorFrame& frame) {
+void InstantiationMeter::cycle(const DriveStep& step, const hal::Frame& frame) {
   fitness_.add_step(step.wheels.left, step.wheels.right, step.max_activation);
   ++cycles_;
-  if (frame.has_truth()) {
-    last_ = frame.truth();
+  if (frame.has_truth) {
+    last_ = frame.truth;
   } else {
     truth_known_ = false;
   }
+}
+
+void InstantiationMeter::cycle(const DriveStep& step, const proto::SensorFrame& frame) {
+  cycle(step, hal::frame_of(frame));
 }
 
 proto::InstantiationRecord InstantiationMeter::finish(double t_end_s) const {
@@ -77,15 +90,13 @@ proto::InstantiationRecord InstantiationMeter::finish(double t_end_s) const {
     r.set_world_p(t.p);
     r.set_world_fitness(fitness_.utility(reading_, total));
   }
-  const proto::WorldTruth zero;
-  const proto::WorldTruth& from = before_ ? *before_ : zero;
-  if (truth_known_ && last_ && last_->contacts() >= from.contacts() &&
-      last_->contact_ticks() >= from.contact_ticks() &&
-      last_->distance_mm() >= from.distance_mm()) {
+  const hal::Truth from = before_ ? *before_ : hal::Truth{};
+  if (truth_known_ && last_ && last_->contacts >= from.contacts &&
+      last_->contact_ticks >= from.contact_ticks && last_->distance_mm >= from.distance_mm) {
     r.set_has_world(true);
-    r.set_world_contacts(last_->contacts() - from.contacts());
-    r.set_world_contact_ticks(last_->contact_ticks() - from.contact_ticks());
-    r.set_distance_mm(last_->distance_mm() - from.distance_mm());
+    r.set_world_contacts(last_->contacts - from.contacts);
+    r.set_world_contact_ticks(last_->contact_ticks - from.contact_ticks);
+    r.set_distance_mm(last_->distance_mm - from.distance_mm);
   }
   return r;
 }
@@ -112,8 +123,18 @@ SpiDriver::SpiDriver(SpiDriverConfig config) : config_(std::move(config)) {
   });
 }
 
+SpiDriver::~SpiDriver() {
+  if (world_driven_) {
+    config_.bus->exchange_at_world_ticks({}); // the world must not call a driver that is gone
+  }
+}
+
 void SpiDriver::started(runtime::Context& ctx) {
-  ctx.every(config_.period, [this](runtime::Context&) { cycle(); });
+  world_driven_ = config_.bus->exchange_at_world_ticks(
+      [this](const hal::Frame& frame) { return exchanged(frame); });
+  if (!world_driven_) {
+    ctx.every(config_.period, [this](runtime::Context&) { cycle(); });
+  }
 }
 
 proto::InstantiationRecord SpiDriver::end_instantiation(runtime::Context& ctx) {
@@ -127,7 +148,11 @@ proto::InstantiationRecord SpiDriver::end_instantiation(runtime::Context& ctx) {
 }
 
 void SpiDriver::cycle() {
-  const proto::SensorFrame frame = config_.bus->exchange(next_command_);
+  exchanged(hal::frame_of(config_.bus->exchange(hal::to_proto(next_command_))));
+}
+
+hal::MotorSpeeds SpiDriver::exchanged(const hal::Frame& frame) {
+  const hal::MotorSpeeds sent = next_command_;
   if (genome_) {
     const DriveStep step = drive_step(*genome_, frame, config_);
     next_command_ = step.command;
@@ -135,11 +160,12 @@ void SpiDriver::cycle() {
       meter_->cycle(step, frame);
     }
   }
-  if (frame.has_truth()) {
-    last_truth_ = frame.truth();
+  if (frame.has_truth) {
+    last_truth_ = frame.truth;
   } else {
     last_truth_.reset();
   }
+  return sent;
 }
 
 } // namespace adea::robot

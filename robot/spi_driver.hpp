@@ -2,7 +2,9 @@
 // The robot's SPI driver: every 40 ms, one exchange with the e-puck through hal::SpiBus: the wheel
 // speeds chosen from the previous frame go out, a new sensor frame comes in, and the instantiated
 // controller turns it into the next wheel speeds (one cycle of latency, as on the real link).
-// Before the first instantiation the wheels stand still.
+// Before the first instantiation the wheels stand still. On a bus whose world makes the exchanges
+// at its own ticks (SpiBus::exchange_at_world_ticks) the driver keeps no timer: the same work,
+// inside the world's tick event.
 //
 // It also measures each instantiation in the world (InstantiationMeter): the paper's fitness from
 // what the robot knows itself, the controller's wheel commands and the frames it drove by, and,
@@ -19,6 +21,7 @@
 #include "adea/robot.pb.h"
 #include "adea/sim_config.pb.h"
 #include "adea/world_config.pb.h"
+#include "hal/frame.hpp"
 #include "hal/spi_bus.hpp"
 #include "runtime/actor.hpp"
 #include "runtime/time.hpp"
@@ -47,15 +50,19 @@ struct SpiDriverConfig {
 // The controller's inputs x1..x6 from one frame: each input sensor's raw reading (0 where the
 // frame has none) activated by the embedded model's own formula, so that a genome meets on the
 // robot the inputs it was evolved on, to the bit.
+std::array<float, sim::epuck::kControllerInputs> frame_activations(const hal::Frame& frame,
+                                                                   float full_scale_raw);
 std::array<float, sim::epuck::kControllerInputs> frame_activations(const proto::SensorFrame& frame,
                                                                    float full_scale_raw);
 
 // What the controller makes of one frame.
 struct DriveStep {
-  proto::MotorCommand command; // in motor steps per second
+  hal::MotorSpeeds command;    // in motor steps per second
   sim::WheelCommand wheels;    // the controller's outputs, [-1, 1] of full speed
   float max_activation = 0.0f; // of its 6 inputs, as the embedded model's p reads them
 };
+DriveStep drive_step(const sim::Genome& genome, const hal::Frame& frame,
+                     const SpiDriverConfig& config);
 DriveStep drive_step(const sim::Genome& genome, const proto::SensorFrame& frame,
                      const SpiDriverConfig& config);
 // The wheel command alone.
@@ -72,7 +79,8 @@ class InstantiationMeter {
 public:
   // `before`: the truth of the last frame received before the instantiation, if any.
   InstantiationMeter(const proto::Instantiate& what, std::uint32_t robot, double t_start_s,
-                     sim::FitnessReading reading, const proto::WorldTruth* before);
+                     sim::FitnessReading reading, const hal::Truth* before);
+  void cycle(const DriveStep& step, const hal::Frame& frame);
   void cycle(const DriveStep& step, const proto::SensorFrame& frame);
   proto::InstantiationRecord finish(double t_end_s) const;
 
@@ -81,25 +89,31 @@ private:
   sim::FitnessReading reading_;
   sim::FitnessAccumulator fitness_;
   std::uint64_t cycles_ = 0;
-  std::optional<proto::WorldTruth> before_, last_;
+  std::optional<hal::Truth> before_, last_;
   bool truth_known_ = true;
 };
 
 class SpiDriver : public runtime::Actor {
 public:
   explicit SpiDriver(SpiDriverConfig config);
+  ~SpiDriver() override;
   void started(runtime::Context& ctx) override;
 
 private:
+  // One exchange on the driver's own timer.
   void cycle();
+  // One exchange's work, however it was made: returns the command sent in it (chosen from the
+  // previous frame) and chooses the next one from `frame`.
+  hal::MotorSpeeds exchanged(const hal::Frame& frame);
   // The open instantiation's record, ended now (cycles 0 if none is open).
   proto::InstantiationRecord end_instantiation(runtime::Context& ctx);
 
   SpiDriverConfig config_;
   std::optional<sim::Genome> genome_;
-  proto::MotorCommand next_command_;
+  hal::MotorSpeeds next_command_;
   std::optional<InstantiationMeter> meter_;
-  std::optional<proto::WorldTruth> last_truth_; // of the last frame received
+  std::optional<hal::Truth> last_truth_; // of the last frame received
+  bool world_driven_ = false;            // exchanges made by the world (SpiBus)
 };
 
 } // namespace adea::robot

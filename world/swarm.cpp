@@ -180,8 +180,11 @@ SwarmSummary run_swarm(const SwarmOptions& o) {
   runtime::Runtime rt(ro);
   const runtime::ActorRef recorder = spawn_recorder(rt, o, config, db, skip, summary);
   std::vector<std::shared_ptr<hal::VirtualPort>> ports;
+  // Under the virtual clock the world drives every robot's SPI exchange and IR poll inside its
+  // own tick (one event per tick); under the real clock each driver keeps its timer.
+  const bool world_drives = o.clock == runtime::ClockKind::virtual_time;
   for (std::uint32_t i = 0; i < o.robots; ++i) {
-    ports.push_back(std::make_shared<hal::VirtualPort>());
+    ports.push_back(std::make_shared<hal::VirtualPort>(world_drives));
   }
   WorldActor* world_actor = nullptr;
   // Recording nothing (no out_dir): no world record to keep either.

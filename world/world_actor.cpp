@@ -32,20 +32,33 @@ void WorldActor::started(runtime::Context& ctx) {
 }
 
 void WorldActor::tick(runtime::Context& ctx) {
+  const runtime::Time now = ctx.now();
+  const double now_s = runtime::to_seconds(now);
   read_commands(config_.ports, commands_);
   physics_.step(commands_);
-  if (record_.observe(runtime::to_seconds(ctx.now()), physics_) && config_.recorder) {
+  if (record_.observe(now_s, physics_) && config_.recorder) {
     ctx.send(config_.recorder, record_.take());
   }
+  carrier_.run_transmissions(now, config_.ports);
   for (std::uint32_t i = 0; i < config_.robots; ++i) {
-    proto::SensorFrame frame = sense_frame(physics_, i);
-    *frame.mutable_truth() = record_.truth(i);
-    config_.ports[i]->publish_frame(std::move(frame));
+    hal::Frame frame = sensed_frame(physics_, i);
+    frame.has_truth = true;
+    frame.truth = hal::truth_of(record_.truth(i));
+    config_.ports[i]->publish(frame); // a world-driven robot's SPI exchange happens here
   }
   carrier_.collect(config_.ports, medium_);
-  carrier_.deliver(runtime::to_seconds(ctx.now()), physics_, medium_, config_.ports);
+  carrier_.deliver(now_s, physics_, medium_, config_.ports);
+  carrier_.run_receptions(now, config_.ports, kept_);
+  if (!kept_.empty() && config_.recorder) { // one message for the tick's receptions
+    proto::ReceptionBatch batch;
+    batch.mutable_receptions()->Reserve(static_cast<int>(kept_.size()));
+    for (auto& r : kept_) {
+      *batch.add_receptions() = std::move(r);
+    }
+    ctx.send(config_.recorder, std::move(batch));
+  }
   if (config_.on_tick) {
-    config_.on_tick(runtime::to_seconds(ctx.now()), physics_, carrier_.delivered());
+    config_.on_tick(now_s, physics_, carrier_.delivered());
   }
 }
 

@@ -10,6 +10,10 @@
 // truth about its body. With a recorder, the world announces its record (WorldRecordStarted),
 // sends it a WorldRecordBatch whenever one is ready, and its last one when the recorder asks
 // (FlushWorldRecord).
+//
+// Robots on world-driven ports (hal/virtual_port.hpp) are driven inside the world's tick: their
+// SPI exchanges, their transceivers' transmissions and receptions; the receptions those keep go
+// to the recorder as one proto::ReceptionBatch per tick.
 #include <memory>
 #include <vector>
 
@@ -27,7 +31,8 @@ struct WorldActorConfig {
   std::uint64_t seed = 1;
   Ports ports; // one per robot
   std::uint32_t poses_every = WorldRecordOptions{}.poses_every;
-  runtime::ActorRef recorder; // the world record's batches; empty: none are sent
+  // The world record's batches and the world-driven robots' receptions; empty: none are sent.
+  runtime::ActorRef recorder;
   TickObserver on_tick;       // empty: none
 };
 
@@ -47,6 +52,7 @@ private:
   sim::IrMedium medium_;
   IrCarrier carrier_;
   std::vector<sim::WheelSpeeds> commands_;
+  std::vector<proto::Reception> kept_; // a tick's receptions by world-driven robots
 };
 
 } // namespace adea::world

@@ -2,6 +2,7 @@
 // The steps of a world tick that the in-process world actor and the TCP world server share: the
 // bodies (sim::WorldPhysics) and the IR medium (sim::IrMedium) on one side, the robots' ports
 // (hal::VirtualPort) on the other.
+#include <chrono>
 #include <cstdint>
 #include <functional>
 #include <memory>
@@ -26,7 +27,9 @@ using TickObserver = std::function<void(double t_s, const sim::WorldPhysics& wor
 // The wheel speeds each robot last sent through its port, into `commands` (one per port).
 void read_commands(const Ports& ports, std::vector<sim::WheelSpeeds>& commands);
 
-// Robot `robot`'s sensor frame at the world's current tick.
+// Robot `robot`'s sensor frame at the world's current tick, as a plain frame (the in-process
+// path) and as its message (the wire's).
+hal::Frame sensed_frame(const sim::WorldPhysics& world, std::uint32_t robot);
 proto::SensorFrame sense_frame(const sim::WorldPhysics& world, std::uint32_t robot);
 
 // Carries gene packets between the ports and the medium, with buffers reused across ticks.
@@ -37,6 +40,12 @@ public:
   // Hands every packet heard by `now_s` to its receiver's port.
   void deliver(double now_s, const sim::WorldPhysics& world, sim::IrMedium& medium,
                const Ports& ports);
+  // What the robots' world-driven transceivers (hal::VirtualPort) do at a tick: before
+  // collect(), their packets begun by `now`; after deliver(), what they kept of the packets
+  // heard, into `kept` (cleared first), in robot order.
+  void run_transmissions(std::chrono::nanoseconds now, const Ports& ports);
+  void run_receptions(std::chrono::nanoseconds now, const Ports& ports,
+                      std::vector<proto::Reception>& kept);
   // What the last deliver() handed on.
   const std::vector<sim::IrDelivery>& delivered() const { return heard_; }
 

@@ -392,7 +392,7 @@ TEST(InstantiationMeter, HandComputedWorldFitnessAndTheWorldsTruth) {
   proto::Instantiate what = instantiate(g);
   what.set_generation(7);
   what.set_embedded_utility(0.25f);
-  const proto::WorldTruth before = truth(2, 5, 100.0);
+  const hal::Truth before = hal::truth_of(truth(2, 5, 100.0));
   InstantiationMeter meter(what, 4, 12.0, sim::FitnessReading::product_of_averages, &before);
   meter.cycle(drive_step(g, a, paper_config()), a);
   meter.cycle(drive_step(g, b, paper_config()), b);
@@ -439,7 +439,7 @@ TEST(InstantiationMeter, TheWorldsPartIsUnknownUnlessEveryFrameToldItConsistentl
     EXPECT_FALSE(m.finish(1.0).has_world());
   }
   { // the counters went back (a restarted world)
-    const proto::WorldTruth before = truth(5, 9, 80.0);
+    const hal::Truth before = hal::truth_of(truth(5, 9, 80.0));
     InstantiationMeter m(instantiate(g), 0, 0.0, reading, &before);
     m.cycle(drive_step(g, told, paper_config()), told);
     EXPECT_FALSE(m.finish(1.0).has_world());
