@@ -58,14 +58,41 @@ std::int32_t wrap_heading(std::int64_t h) {
   return static_cast<std::int32_t>((h % kHeadingSteps + kHeadingSteps) % kHeadingSteps);
 }
 
+// atan2(y, x) within 1.1e-5 rad (Abramowitz and Stegun, Handbook of Mathematical Functions,
+// 4.4.49: atan t on [0, 1] within 1e-5 by an odd polynomial of degree 9), by octants.
+double rough_atan2(double y, double x) {
+  const double ax = std::fabs(x), ay = std::fabs(y);
+  const double t = std::min(ax, ay) / std::max(ax, ay);
+  const double t2 = t * t;
+  double a =
+      t * (0.9998660 + t2 * (-0.3302995 + t2 * (0.1801410 + t2 * (-0.0851330 + t2 * 0.0208351))));
+  a = ay > ax ? std::numbers::pi / 2 - a : a;
+  a = x < 0.0 ? std::numbers::pi - a : a;
+  return y < 0.0 ? -a : a;
+}
+
+// lround(atan2(hy, hx) / kHeadingStepRad), exactly, without atan2 for most headings: the world
+// record quantises every body's heading at every tick, and atan2 was most of that. The rough
+// angle is within 0.015 steps of the true one, so unless it falls within 0.05 of a half step
+// (about 10 % of headings), it rounds to the same step.
+std::int64_t heading_step(double hx, double hy) {
+  if (hx != 0.0 || hy != 0.0) {
+    const double rough = rough_atan2(hy, hx) / kHeadingStepRad;
+    const double off_half = std::fabs(rough - std::floor(rough) - 0.5);
+    if (off_half > 0.05) {
+      return std::lround(rough);
+    }
+  }
+  return std::lround(std::atan2(hy, hx) / kHeadingStepRad);
+}
+
 } // namespace
 
 QuantPose quantise_pose(float x, float y, float hx, float hy) {
   QuantPose q;
   q.x = static_cast<std::int32_t>(std::lround(static_cast<double>(x) / kPositionQuantumMm));
   q.y = static_cast<std::int32_t>(std::lround(static_cast<double>(y) / kPositionQuantumMm));
-  const double angle = std::atan2(static_cast<double>(hy), static_cast<double>(hx));
-  q.heading = wrap_heading(std::lround(angle / kHeadingStepRad));
+  q.heading = wrap_heading(heading_step(hx, hy));
   return q;
 }
 

@@ -35,23 +35,42 @@ RobotGroupConfig robot_group_config(const RobotSetup& setup, std::uint32_t robot
   return c;
 }
 
+namespace {
+
+std::string actor_prefix(const RobotGroupConfig& c) {
+  return "robot" + std::to_string(c.robot) + ".";
+}
+
+} // namespace
+
+RobotDrivers spawn_robot_drivers(runtime::Runtime& rt, const RobotGroupConfig& c) {
+  const std::string id = actor_prefix(c);
+  RobotDrivers d;
+  d.spi_driver = rt.spawn(id + "spi_driver", [c] {
+    return std::make_unique<SpiDriver>(
+        SpiDriverConfig{c.bus, c.model->activation_full_scale_raw, c.model->motor_bias,
+                        c.max_wheel_speed_steps_s, c.tick, c.robot, c.model->fitness, c.recorder});
+  });
+  d.ir_transceiver = rt.spawn(id + "ir_transceiver", [c] {
+    return std::make_unique<IrTransceiver>(
+        IrTransceiverConfig{c.robot, c.link, c.gene_period, c.tick, c.recorder});
+  });
+  return d;
+}
+
 RobotGroup spawn_robot_group(runtime::Runtime& rt, const RobotGroupConfig& c) {
-  const std::string id = "robot" + std::to_string(c.robot) + ".";
+  const std::string id = actor_prefix(c);
   RobotGroup g;
   g.sim_pool = rt.spawn(id + "sim_pool", [c] {
     const double rate = c.pace_steps_per_s > 0.0 ? c.pace_steps_per_s : c.ga.sim_rate_steps_per_s;
     return std::make_unique<SimPool>(
         SimPoolConfig{c.model, static_cast<float>(rate), c.pace_by_cost, c.jobs_per_generation});
   });
-  g.spi_driver = rt.spawn(id + "spi_driver", [c] {
-    return std::make_unique<SpiDriver>(
-        SpiDriverConfig{c.bus, c.model->activation_full_scale_raw, c.model->motor_bias,
-                        c.max_wheel_speed_steps_s, c.tick, c.robot, c.model->fitness, c.recorder});
-  });
-  g.ir_transceiver = rt.spawn(id + "ir_transceiver", [c] {
-    return std::make_unique<IrTransceiver>(
-        IrTransceiverConfig{c.robot, c.link, c.gene_period, c.tick, c.recorder});
-  });
+  // Spawned in the group's order as before (sim pool, SPI driver, IR transceiver, GA): the order
+  // of events at one instant follows it.
+  const RobotDrivers d = spawn_robot_drivers(rt, c);
+  g.spi_driver = d.spi_driver;
+  g.ir_transceiver = d.ir_transceiver;
   g.ga = rt.spawn(id + "ga", [c, pool = g.sim_pool, spi = g.spi_driver, ir = g.ir_transceiver] {
     return std::make_unique<GaActor>(
         GaActorConfig{c.robot, c.seed, c.ga, c.generations, pool, c.recorder, spi, ir, c.resume});

@@ -69,4 +69,13 @@ struct RobotGroup {
 // Spawns the four actors named "robot<K>.<role>"; send the GA a proto::StartEvolution to begin.
 RobotGroup spawn_robot_group(runtime::Runtime& rt, const RobotGroupConfig& config);
 
+// The robot's side of reality alone: its SPI driver and IR transceiver, named as in its group
+// (the one place they are built; spawn_robot_group calls it). No GA drives them: send both the
+// same proto::Instantiate to run a controller. config's ga, generations, pacing and resume are
+// not used.
+struct RobotDrivers {
+  runtime::ActorRef spi_driver, ir_transceiver;
+};
+RobotDrivers spawn_robot_drivers(runtime::Runtime& rt, const RobotGroupConfig& config);
+
 } // namespace adea::robot

@@ -3,15 +3,12 @@
 #include <chrono>
 #include <optional>
 
-#include "hal/virtual_port.hpp"
 #include "results/output_folder.hpp"
 #include "results/recorder.hpp"
 #include "results/version.hpp"
-#include "robot/robot_group.hpp"
 #include "sim/config_error.hpp"
 #include "sim/effective_config.hpp"
-#include "sim/model.hpp"
-#include "world/world_actor.hpp"
+#include "world/assembly.hpp"
 
 namespace adea::world {
 
@@ -123,27 +120,14 @@ runtime::ActorRef spawn_recorder(runtime::Runtime& rt, const SwarmOptions& o,
   return rt.spawn("recorder", [rc] { return std::make_unique<results::Recorder>(rc); });
 }
 
-// The world actor, which `actor` points to once the runtime has made it.
-void spawn_world(runtime::Runtime& rt, WorldActorConfig config, WorldActor*& actor) {
-  rt.spawn("world", [config, &actor] {
-    auto w = std::make_unique<WorldActor>(config);
-    actor = w.get();
-    return w;
-  });
-}
-
 // Each robot's actor group on its own port; returns the groups' GAs, in robot order.
-std::vector<runtime::ActorRef>
-spawn_robots(runtime::Runtime& rt, const SwarmOptions& o, const robot::RobotSetup& setup,
-             const std::vector<std::shared_ptr<hal::VirtualPort>>& ports,
-             const runtime::ActorRef& recorder) {
+std::vector<runtime::ActorRef> spawn_robots(runtime::Runtime& rt, const SwarmOptions& o,
+                                            const robot::RobotSetup& setup, const Ports& ports,
+                                            const runtime::ActorRef& recorder) {
   std::vector<runtime::ActorRef> gas;
   for (std::uint32_t i = 0; i < o.robots; ++i) {
-    robot::RobotGroupConfig rc = robot::robot_group_config(
-        setup, i, o.seed, o.generations, std::make_shared<hal::VirtualSpiBus>(ports[i]),
-        std::make_shared<hal::VirtualIrLink>(ports[i],
-                                             [&rt] { return runtime::to_seconds(rt.now()); }),
-        recorder);
+    robot::RobotGroupConfig rc =
+        virtual_robot_config(rt, setup, i, o.seed, o.generations, ports[i], recorder);
     // Under either clock a generation takes its steps / sim_rate of clock time (the real clock
     // running at o.speed): the GAs keep the pace of the world, and genes flow between them.
     rc.pace_by_cost = true;
@@ -156,14 +140,8 @@ spawn_robots(runtime::Runtime& rt, const SwarmOptions& o, const robot::RobotSetu
 } // namespace
 
 SwarmSummary run_swarm(const SwarmOptions& o) {
-  if (o.robots < 1) {
-    throw sim::ConfigError("--robots", "must be at least 1");
-  }
-  const proto::Config config = sim::effective_config(o.config);
-  const robot::RobotSetup setup = robot::make_robot_setup(config, o.generations);
-  const sim::WorldParams world = sim::make_world_params(config.world(), setup.model->sensor_table);
-  sim::check_bodies_fit(world, o.robots); // before anything is built
-  check_poses_every(config.world());
+  const VirtualSwarmSetup setup = make_virtual_swarm_setup(o.config, o.robots, o.generations);
+  const proto::Config& config = setup.config;
 
   SwarmSummary summary;
   std::optional<results::FolderClaim> claim; // held to the end of the run
@@ -179,20 +157,16 @@ SwarmSummary run_swarm(const SwarmOptions& o) {
   ro.real_time_speed = o.speed;
   runtime::Runtime rt(ro);
   const runtime::ActorRef recorder = spawn_recorder(rt, o, config, db, skip, summary);
-  std::vector<std::shared_ptr<hal::VirtualPort>> ports;
   // Under the virtual clock the world drives every robot's SPI exchange and IR poll inside its
   // own tick (one event per tick); under the real clock each driver keeps its timer.
-  const bool world_drives = o.clock == runtime::ClockKind::virtual_time;
-  for (std::uint32_t i = 0; i < o.robots; ++i) {
-    ports.push_back(std::make_shared<hal::VirtualPort>(world_drives));
-  }
+  const Ports ports = make_ports(o.robots, o.clock == runtime::ClockKind::virtual_time);
   WorldActor* world_actor = nullptr;
   // Recording nothing (no out_dir): no world record to keep either.
-  WorldActorConfig wc{world,    o.robots, o.seed, ports, db ? config.world().poses_every() : 0,
-                      recorder, {}};
+  WorldActorConfig wc{setup.world, o.robots, o.seed, ports, db ? config.world().poses_every() : 0,
+                      recorder,    {}};
   wc.on_tick = o.on_tick;
   spawn_world(rt, std::move(wc), world_actor);
-  for (const auto& ga : spawn_robots(rt, o, setup, ports, recorder)) {
+  for (const auto& ga : spawn_robots(rt, o, setup.robot, ports, recorder)) {
     rt.send(ga, proto::StartEvolution{});
   }
   rt.run_until_quiescent();
@@ -201,6 +175,7 @@ SwarmSummary run_swarm(const SwarmOptions& o) {
     summary.genes_delivered = world_actor->medium().delivered();
     summary.genes_lost = world_actor->medium().lost();
     summary.genes_unheard = world_actor->medium().deaf();
+    summary.world_ticks = world_actor->physics().tick();
   }
   rt.shutdown();
   return summary;

@@ -56,7 +56,8 @@ struct SwarmSummary {
   std::uint64_t generations = 0; // reported, over all robots
   std::uint64_t evaluations = 0;
   std::uint64_t simulated_steps = 0;
-  double virtual_time_s = 0.0; // the run's end on its clock
+  double virtual_time_s = 0.0;   // the run's end on its clock
+  std::uint64_t world_ticks = 0; // the world's ticks run
   std::uint64_t genes_delivered = 0, genes_lost = 0, genes_unheard = 0;
   // Resumed: the robot-generations out_dir already held (replayed, not written again).
   std::uint64_t resumed_generations = 0;

@@ -8,16 +8,7 @@
 namespace adea::cli {
 
 sim::Genome parse_genome(const std::string& text) {
-  std::vector<std::string> cells;
-  std::size_t start = 0;
-  while (true) {
-    const auto comma = text.find(',', start);
-    cells.push_back(text.substr(start, comma - start));
-    if (comma == std::string::npos) {
-      break;
-    }
-    start = comma + 1;
-  }
+  const std::vector<std::string> cells = split_commas(text);
   if (cells.size() != sim::kGenomeLength) {
     throw UsageError("--genome: expected " + std::to_string(sim::kGenomeLength) +
                      " comma-separated weights, got " + std::to_string(cells.size()));

@@ -104,6 +104,16 @@ std::string plural(unsigned long long count, const std::string& noun) {
   return std::to_string(count) + " " + noun + (count == 1 ? "" : "s");
 }
 
+std::vector<std::string> split_commas(const std::string& text) {
+  std::vector<std::string> items;
+  std::size_t from = 0;
+  for (std::size_t comma; (comma = text.find(',', from)) != std::string::npos; from = comma + 1) {
+    items.push_back(text.substr(from, comma - from));
+  }
+  items.push_back(text.substr(from));
+  return items;
+}
+
 std::string ParsedOptions::quoted_arguments() const {
   std::string out;
   for (const auto& a : arguments_) {

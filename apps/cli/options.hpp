@@ -80,6 +80,10 @@ private:
 // "1 point", "2 points": a count and its noun, in the plural unless the count is 1.
 std::string plural(unsigned long long count, const std::string& noun);
 
+// "a,b,,c" as {"a", "b", "", "c"}: the items of a comma-separated list, empty ones kept ("" is
+// {""}), for the caller to check.
+std::vector<std::string> split_commas(const std::string& text);
+
 // `text` as a decimal number in std::from_chars' syntax ("-1.5e3", "inf", "nan"; no leading '+'
 // or space), nullopt if it is not one. One too large for a double is +-inf, one too small 0 (as
 // strtod rounds them), so that a caller's range check, not "not a number", refuses 1e309.

@@ -107,12 +107,7 @@ double pipuck_number(const std::string& key, const std::string& value, double mi
 // "pipuck:" taken off: DEVICE[,KEY=VALUE]...
 void parse_pipuck(const std::string& rest, HalSpec& s) {
   s.kind = HalKind::pipuck;
-  std::vector<std::string> items;
-  std::size_t from = 0;
-  for (std::size_t comma; (comma = rest.find(',', from)) != std::string::npos; from = comma + 1) {
-    items.push_back(rest.substr(from, comma - from));
-  }
-  items.push_back(rest.substr(from));
+  const std::vector<std::string> items = cli::split_commas(rest);
   s.device = items[0];
   if (s.device.empty() || s.device.find('=') != std::string::npos) {
     throw cli::UsageError(

@@ -8,11 +8,13 @@
 #include <exception>
 #include <filesystem>
 #include <span>
+#include <stdexcept>
 #include <thread>
 
 #include "robot/evolution.hpp"
 #include "sim/batch_evaluation.hpp"
 #include "world/swarm.hpp"
+#include "world/world_run.hpp"
 
 namespace adea::bench {
 
@@ -24,6 +26,12 @@ constexpr std::size_t kStreamChunk = 64;
 constexpr std::uint32_t kGenerations = 30;
 // GA runs (seeds 1..kEvolveRuns) in the evolve and bare_mix cases.
 constexpr std::uint32_t kEvolveRuns = 4;
+// The large swarm (world128, swarm128): its robots in an arena of this diameter, and the world
+// ticks of world128 (100 virtual seconds at the default 40 ms tick) and generations of swarm128.
+constexpr std::uint32_t kLargeRobots = 128;
+constexpr float kLargeArenaMm = 2400.0f;
+constexpr std::uint64_t kWorldTicks = 2500;
+constexpr std::uint32_t kLargeGenerations = 10;
 
 std::uint64_t steps_of(const std::vector<sim::EvaluationResult>& results) {
   std::uint64_t steps = 0;
@@ -52,7 +60,7 @@ Work bare_stream(const sim::Model& model, const std::vector<EvaluationTask>& tas
     }
     steps += mine;
   });
-  return {tasks.size(), steps.load(), 0.0};
+  return {tasks.size(), steps.load(), 0.0, 0};
 }
 
 // The bare loop doing exactly what adea evolve's simulation pool does, without actors: a GA run's
@@ -85,7 +93,7 @@ Work bare_generations(const sim::Model& model,
     }
     steps += mine;
   });
-  return {evaluations, steps.load(), 0.0};
+  return {evaluations, steps.load(), 0.0, 0};
 }
 
 // adea evolve's pipeline: kEvolveRuns GA runs, one after another.
@@ -105,24 +113,29 @@ Work evolve(const proto::Config& config, unsigned threads) {
   return w;
 }
 
-// An 8-robot adea swarm of 30 generations under the virtual clock, recording nothing (or into
-// out_dir's results database, as adea swarm --out does).
-Work swarm8(const proto::Config& config, std::uint64_t seed, unsigned threads,
-            const std::string& out_dir = {}) {
+// An adea swarm under the virtual clock, recording nothing (or into out_dir's results database,
+// as adea swarm --out does).
+Work swarm(const proto::Config& config, std::uint32_t robots, std::uint32_t generations,
+           std::uint64_t seed, unsigned threads, const std::string& out_dir = {}) {
   world::SwarmOptions o;
   o.config = config;
-  o.robots = 8;
-  o.generations = kGenerations;
+  o.robots = robots;
+  o.generations = generations;
   o.seed = seed;
   o.threads = threads;
   o.out_dir = out_dir;
   const auto s = world::run_swarm(o);
-  return Work{s.evaluations, s.simulated_steps, s.virtual_time_s};
+  return Work{s.evaluations, s.simulated_steps, s.virtual_time_s, robots * s.world_ticks};
 }
 
-// swarm8 writing its results database as adea swarm does, into a fresh directory under the
-// system's temporary directory, removed afterwards.
-Work swarm8_db(const proto::Config& config, unsigned threads) {
+// The 8-robot swarm of 30 generations.
+Work swarm8(const proto::Config& config, std::uint64_t seed, unsigned threads,
+            const std::string& out_dir = {}) {
+  return swarm(config, 8, kGenerations, seed, threads, out_dir);
+}
+
+// `run` given a fresh directory under the system's temporary directory, removed afterwards.
+Work in_temporary_dir(const std::function<Work(const std::string& dir)>& run) {
   namespace fs = std::filesystem;
   const fs::path dir = fs::temp_directory_path() / ("adea_bench_" + std::to_string(::getpid()));
   struct Removed {
@@ -133,9 +146,43 @@ Work swarm8_db(const proto::Config& config, unsigned threads) {
     }
   } removed{dir};
   fs::remove_all(dir); // a database left by an earlier run would refuse the same generations
-  Work w = swarm8(config, 1, threads, dir.string());
+  return run(dir.string());
+}
+
+// swarm8 writing its results database as adea swarm does.
+Work swarm8_db(const proto::Config& config, unsigned threads) {
+  Work w =
+      in_temporary_dir([&](const std::string& dir) { return swarm8(config, 1, threads, dir); });
   w.virtual_s = 0.0; // the virtual-to-wall figure is swarm8's
   return w;
+}
+
+// The large swarm's configuration: `config` in the larger arena.
+proto::Config large_arena(proto::Config config) {
+  config.mutable_world()->set_arena_diameter_mm(kLargeArenaMm);
+  return config;
+}
+
+// adea swarm --robots 128 --generations 10 --seed 1 --set world.arena_diameter_mm=2400, writing
+// its results database.
+Work swarm128(const proto::Config& config, unsigned threads) {
+  return in_temporary_dir([&](const std::string& dir) {
+    return swarm(config, kLargeRobots, kLargeGenerations, 1, threads, dir);
+  });
+}
+
+// The reality side of swarm128 alone: the world, its record (a pose every tick), and 128 robots'
+// SPI drivers and IR transceivers, every robot driving the same fixed controller; no GA.
+Work world128(const proto::Config& config, unsigned threads) {
+  world::FixedControllersOptions o;
+  o.config = config;
+  o.config.mutable_world()->set_poses_every(1);
+  o.robots = kLargeRobots;
+  o.ticks = kWorldTicks;
+  o.seed = 1;
+  o.threads = threads;
+  const auto r = world::run_fixed_controllers(o);
+  return Work{0, 0, 0.0, r.robot_ticks};
 }
 
 // What `adea experiment` does with the threads: whole swarms side by side, one per thread.
@@ -146,6 +193,7 @@ Work swarm8_runs(const proto::Config& config, unsigned threads) {
   for (const auto& one : works) {
     w.evaluations += one.evaluations;
     w.simulated_steps += one.simulated_steps;
+    w.robot_ticks += one.robot_ticks;
   }
   return w;
 }
@@ -194,15 +242,38 @@ Workloads make_workloads(const proto::Config& config, const sim::Model& model) {
 std::vector<Case> make_cases(const proto::Config& config, const sim::Model& model,
                              const Workloads& workloads) {
   const auto& w = workloads;
+  // The large swarm's configuration, made once and kept by its cases.
+  auto large = std::make_shared<const proto::Config>(large_arena(config));
   return {
-      {"bare_full", [&](unsigned t) { return bare_stream(model, w.full, t); }},
-      {"bare_mix", [&](unsigned t) { return bare_generations(model, w.generations, t); }},
-      {"bare_mix_stream", [&](unsigned t) { return bare_stream(model, w.mix, t); }},
+      {"bare_full", [&](unsigned t) { return bare_stream(model, w.full, t); }, true},
+      {"bare_mix", [&](unsigned t) { return bare_generations(model, w.generations, t); }, true},
+      {"bare_mix_stream", [&](unsigned t) { return bare_stream(model, w.mix, t); }, true},
       {"evolve", [&](unsigned t) { return evolve(config, t); }},
       {"swarm8", [&](unsigned t) { return swarm8(config, 1, t); }},
       {"swarm8_db", [&](unsigned t) { return swarm8_db(config, t); }},
       {"swarm8_runs", [&](unsigned t) { return swarm8_runs(config, t); }},
+      {"world128", [large](unsigned t) { return world128(*large, t); }},
+      {"swarm128", [large](unsigned t) { return swarm128(*large, t); }},
   };
+}
+
+std::vector<Case> select_cases(std::vector<Case> all, const std::vector<std::string>& names) {
+  if (names.empty()) {
+    return all;
+  }
+  std::string known;
+  for (const auto& c : all) {
+    known += (known.empty() ? "" : ", ") + c.name;
+  }
+  for (const auto& n : names) {
+    if (std::none_of(all.begin(), all.end(), [&](const Case& c) { return c.name == n; })) {
+      throw std::invalid_argument("unknown case '" + n + "' (the cases: " + known + ")");
+    }
+  }
+  std::erase_if(all, [&](const Case& c) {
+    return std::find(names.begin(), names.end(), c.name) == names.end();
+  });
+  return all;
 }
 
 } // namespace adea::bench

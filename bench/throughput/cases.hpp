@@ -18,11 +18,19 @@ struct Work {
   std::uint64_t evaluations = 0;
   std::uint64_t simulated_steps = 0; // steps of the embedded simulation (all clones together)
   double virtual_s = 0.0;            // virtual time it covered, for the swarm's virtual-to-wall
+  std::uint64_t robot_ticks = 0;     // robots x world ticks run (0: no world)
 };
+
+// How much a run did, as its ratios compare it: evaluations, or robot-ticks for a case without
+// any evaluation (world128).
+inline double amount(const Work& w) {
+  return static_cast<double>(w.evaluations > 0 ? w.evaluations : w.robot_ticks);
+}
 
 struct Case {
   std::string name;
   std::function<Work(unsigned threads)> run;
+  bool uses_workloads = false; // reads the prepared Workloads (the bare cases)
 };
 
 // The workloads the bare cases share, prepared once, outside any timing.
@@ -33,9 +41,15 @@ struct Workloads {
 };
 Workloads make_workloads(const proto::Config& config, const sim::Model& model);
 
-// Every case, in the order they are run and reported. `config` and `model` must outlive them.
+// Every case, in the order they are run and reported. `config`, `model` and `workloads` must
+// outlive them; `workloads` is read only when a case that uses it runs, so that it may be
+// prepared after the cases are chosen (and not at all if none of them uses it).
 std::vector<Case> make_cases(const proto::Config& config, const sim::Model& model,
                              const Workloads& workloads);
+
+// `all`'s cases named in `names`, in `all`'s order; an empty list: all of them. Throws
+// std::invalid_argument naming an unknown name and the known ones.
+std::vector<Case> select_cases(std::vector<Case> all, const std::vector<std::string>& names);
 
 // Runs body(0) on the calling thread and body(1..threads-1) on new ones, as the runtime does (its
 // event loop's thread is one of its threads), then waits for them all; rethrows the first

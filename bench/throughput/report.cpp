@@ -18,6 +18,7 @@ proto::BenchReport make_report(const std::vector<Case>& cases,
       r->set_threads(t);
       r->set_evaluations_per_hour(static_cast<double>(sample.work.evaluations) * 3600.0 / wall);
       r->set_robot_steps_per_s(static_cast<double>(sample.work.simulated_steps * clones) / wall);
+      r->set_robot_ticks_per_s(static_cast<double>(sample.work.robot_ticks) / wall);
       r->set_wall_s(wall);
       r->set_repeats(m.rounds);
       r->set_runs_per_repeat(2 * sample.runs_per_pass); // the forward and the backward pass
@@ -28,8 +29,10 @@ proto::BenchReport make_report(const std::vector<Case>& cases,
     }
     (*report.mutable_speedup())[c.name] = m.ratio({c.name, all}, {c.name, 1u});
   }
-  report.set_runtime_overhead(1.0 - m.ratio({"evolve", 1u}, {"bare_mix", 1u}));
-  report.set_runtime_overhead_all_threads(1.0 - m.ratio({"evolve", all}, {"bare_mix", all}));
+  if (m.samples.contains({"evolve", 1u}) && m.samples.contains({"bare_mix", 1u})) {
+    report.set_runtime_overhead(1.0 - m.ratio({"evolve", 1u}, {"bare_mix", 1u}));
+    report.set_runtime_overhead_all_threads(1.0 - m.ratio({"evolve", all}, {"bare_mix", all}));
+  }
   rusage usage{};
   getrusage(RUSAGE_SELF, &usage);
   report.set_peak_rss_mb(static_cast<double>(usage.ru_maxrss) / 1024.0);

@@ -54,6 +54,7 @@ private:
       sample.work.evaluations += w.evaluations;
       sample.work.simulated_steps += w.simulated_steps;
       sample.work.virtual_s += w.virtual_s;
+      sample.work.robot_ticks += w.robot_ticks;
     }
     const double dt = seconds_since(t0);
     sample.walls.push_back(dt);
@@ -75,8 +76,7 @@ double Measurements::ratio(const CaseKey& a, const CaseKey& b) const {
   const auto& sb = samples.at(b);
   std::vector<double> r;
   for (std::size_t k = 0; k < sa.walls.size(); ++k) {
-    r.push_back((static_cast<double>(sa.work.evaluations) / sa.walls[k]) /
-                (static_cast<double>(sb.work.evaluations) / sb.walls[k]));
+    r.push_back((amount(sa.work) / sa.walls[k]) / (amount(sb.work) / sb.walls[k]));
   }
   return median(r);
 }

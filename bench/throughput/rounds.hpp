@@ -27,7 +27,8 @@ struct Samples {
 struct Measurements {
   std::map<CaseKey, Samples> samples;
   unsigned rounds = 0;
-  // Median over rounds of a's evaluations per hour over b's.
+  // Median over rounds of a's rate over b's: evaluations per hour, or robot-ticks per second for
+  // cases without evaluations (amount()).
   double ratio(const CaseKey& a, const CaseKey& b) const;
 };
 

@@ -93,9 +93,9 @@ TEST(Cli, BenchJsonHasTheContractFields) {
   ASSERT_EQ(r.status, 0) << r.out;
   std::ifstream in(path);
   const std::string json((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  for (const char* field :
-       {"\"results\"", "\"name\"", "\"threads\"", "\"evaluations_per_hour\"",
-        "\"robot_steps_per_s\"", "\"speedup\"", "\"runtime_overhead\"", "\"peak_rss_mb\""}) {
+  for (const char* field : {"\"results\"", "\"name\"", "\"threads\"", "\"evaluations_per_hour\"",
+                            "\"robot_steps_per_s\"", "\"robot_ticks_per_s\"", "\"speedup\"",
+                            "\"runtime_overhead\"", "\"peak_rss_mb\""}) {
     EXPECT_NE(json.find(field), std::string::npos) << field;
   }
   adea::proto::BenchReport report;
@@ -112,16 +112,27 @@ TEST(Cli, BenchJsonHasTheContractFields) {
     if (result.name() == "swarm8_db") { // one swarm, as swarm8, its database written and removed
       EXPECT_EQ(result.evaluations() / result.runs_per_repeat(), 2400u);
     }
-    EXPECT_GT(result.evaluations_per_hour(), 0.0) << result.name();
-    EXPECT_GT(result.robot_steps_per_s(), 0.0) << result.name();
+    if (result.name() == "swarm128") { // 128 robots x 10 generations x 10 evaluations
+      EXPECT_EQ(result.evaluations() / result.runs_per_repeat(), 12800u);
+    }
+    // world128 runs no evaluation: its rate is in robot-ticks.
+    const bool evaluates = result.name() != "world128";
+    EXPECT_EQ(result.evaluations_per_hour() > 0.0, evaluates) << result.name();
+    EXPECT_EQ(result.robot_steps_per_s() > 0.0, evaluates) << result.name();
+    // Robot-ticks where there is a world: the swarms and world128, not the bare loop nor evolve.
+    EXPECT_EQ(result.robot_ticks_per_s() > 0.0,
+              result.name().starts_with("swarm") || result.name() == "world128")
+        << result.name();
     EXPECT_GE(result.repeats(), 3u) << result.name();
-    EXPECT_EQ(result.name() == "swarm8", result.virtual_to_wall() > 0.0) << result.name();
+    EXPECT_EQ(result.name() == "swarm8" || result.name() == "swarm128",
+              result.virtual_to_wall() > 0.0)
+        << result.name();
   }
   // One swarm (8 robots x 30 generations x 10 evaluations) per thread.
   EXPECT_EQ(swarm_runs_evaluations[1], 2400u);
   EXPECT_EQ(swarm_runs_evaluations[all], 2400u * all);
   for (const char* name : {"bare_full", "bare_mix", "bare_mix_stream", "evolve", "swarm8",
-                           "swarm8_db", "swarm8_runs"}) {
+                           "swarm8_db", "swarm8_runs", "world128", "swarm128"}) {
     EXPECT_EQ(seen[name], (all > 1 ? std::set<unsigned>{1u, all} : std::set<unsigned>{1u})) << name;
     ASSERT_TRUE(report.speedup().contains(name)) << name;
     EXPECT_GT(report.speedup().at(name), 0.0) << name;
@@ -148,6 +159,38 @@ TEST(Cli, RobotRefusesTheWorldTimingThatSwarmRefuses) {
     EXPECT_EQ(robot.out.substr(robot.out.find("bad configuration")),
               swarm.out.substr(swarm.out.find("bad configuration")));
   }
+}
+
+// --cases: only the cases named, world128 alone here (128 robots' reality side, no GA).
+TEST(Cli, BenchRunsOnlyTheCasesNamed) {
+  const std::string path = testing::TempDir() + "adea_bench_world128.json";
+  const auto r = run("bench --seconds 5 --cases world128 --json " + path);
+  ASSERT_EQ(r.status, 0) << r.out;
+  std::ifstream in(path);
+  const std::string json((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  adea::proto::BenchReport report;
+  ASSERT_TRUE(google::protobuf::util::JsonStringToMessage(json, &report).ok()) << json;
+  const unsigned all = report.hardware_threads();
+  std::set<unsigned> threads;
+  for (const auto& result : report.results()) {
+    EXPECT_EQ(result.name(), "world128");
+    threads.insert(result.threads());
+    EXPECT_GT(result.robot_ticks_per_s(), 0.0);
+    EXPECT_EQ(result.evaluations(), 0u);
+  }
+  EXPECT_EQ(threads, (all > 1 ? std::set<unsigned>{1u, all} : std::set<unsigned>{1u}));
+  ASSERT_TRUE(report.speedup().contains("world128"));
+  EXPECT_GT(report.speedup().at("world128"), 0.0);
+  EXPECT_EQ(report.speedup().size(), 1u);
+  EXPECT_EQ(r.out.find("runtime overhead"), std::string::npos)
+      << r.out; // neither evolve nor bare_mix
+}
+
+TEST(Cli, BenchRefusesAnUnknownCase) {
+  const auto r = run("bench --cases world128,swarm9");
+  EXPECT_EQ(r.status, 2) << r.out;
+  EXPECT_NE(r.out.find("--cases: unknown case 'swarm9'"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("world128"), std::string::npos) << r.out; // the cases it knows
 }
 
 TEST(Cli, BenchRejectsTooShortABudget) {

@@ -8,6 +8,7 @@
 #include <cmath>
 #include <numbers>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "sim/rng.hpp"
@@ -45,6 +46,44 @@ TEST(PoseCodec, QuantisesToATenthOfAMillimetreAndHeadingFromTheXAxis) {
   // pi itself is the wrap point: it decodes as -pi, the same direction.
   EXPECT_NEAR(heading_rad(quantise_pose(0, 0, -1.0f, 0.0f)), -kPi, 1e-9);
   EXPECT_NEAR(heading_rad(quantise_pose(0, 0, 1.0f, 1.0f)), kPi / 4, 2 * kPi / 8192);
+}
+
+// quantise_pose() takes a rough angle where it decides the step: every heading, those just
+// either side of a half step above all, quantises as lround(atan2 / step) in double, the
+// encoding's definition.
+TEST(PoseCodec, HeadingStepsAreExactlyTheRoundedAtan2) {
+  const double step = 2.0 * kPi / 8192;
+  const auto reference = [&](float hx, float hy) {
+    const long s = std::lround(std::atan2(static_cast<double>(hy), static_cast<double>(hx)) / step);
+    return static_cast<std::int32_t>((s % 8192 + 8192) % 8192);
+  };
+  sim::Rng rng(7);
+  const auto turn = [&] { return kPi * (2.0 * rng.uniform01_double() - 1.0); };
+  int checked = 0;
+  for (int i = 0; i < 200000; ++i) {
+    // Random headings, and headings a few float ulps either side of every half step.
+    const double a = i % 2 == 0 ? turn() : (std::floor(turn() / step) + 0.5) * step;
+    for (const double nudge : {0.0, -1e-7, 1e-7}) {
+      const float hx = static_cast<float>(std::cos(a + nudge));
+      const float hy = static_cast<float>(std::sin(a + nudge));
+      ASSERT_EQ(quantise_pose(0, 0, hx, hy).heading, reference(hx, hy))
+          << "heading (" << hx << ", " << hy << ")";
+      ++checked;
+    }
+  }
+  // The axes and diagonals, either sign, and headings that are not unit vectors.
+  for (const auto& [hx, hy] : std::vector<std::pair<float, float>>{{1, 0},
+                                                                   {-1, 0},
+                                                                   {0, 1},
+                                                                   {0, -1},
+                                                                   {-1, -0.0f},
+                                                                   {3, 3},
+                                                                   {-2, 2},
+                                                                   {1e-3f, -5},
+                                                                   {-7, 1e-4f}}) {
+    EXPECT_EQ(quantise_pose(0, 0, hx, hy).heading, reference(hx, hy)) << hx << ", " << hy;
+  }
+  EXPECT_EQ(checked, 600000);
 }
 
 TEST(PoseCodec, BlocksDecodeToExactlyWhatWasEncoded) {

@@ -69,8 +69,10 @@ public:
             state_->replies.push_back(reply.value());
           });
     });
-    on<proto::Reception>([this](proto::Reception&& r, runtime::Context&) {
-      state_->receptions.push_back(std::move(r));
+    on<proto::ReceptionBatch>([this](proto::ReceptionBatch&& b, runtime::Context&) {
+      for (auto& r : *b.mutable_receptions()) {
+        state_->receptions.push_back(std::move(r));
+      }
     });
   }
 
