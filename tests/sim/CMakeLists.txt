@@ -10,6 +10,7 @@ adea_add_test(test_sim LABELS sim unit LIBS adea_sim SOURCES
   rng_test.cpp
   sensor_geometry_test.cpp
   sensor_table_test.cpp
+  world_digest_test.cpp
   world_physics_test.cpp)
 
 # Results are the same bytes on any x86-64 or ARM only if the model's float operations are not
