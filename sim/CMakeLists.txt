@@ -1,6 +1,7 @@
 # sim/: pure computation. No actors, no I/O, no clocks: a function of its inputs and its seed.
 adea_add_library(adea_sim
   batch_evaluation.cpp
+  body_grid.cpp
   controller.cpp
   effective_config.cpp
   evaluation.cpp
@@ -26,3 +27,6 @@ set_source_files_properties(batch_evaluation.cpp PROPERTIES COMPILE_OPTIONS
 # sim.NoFusedMultiplyAdd checks the library. The whole library, not the files where it was seen:
 # any file that rotates is exposed.
 target_compile_options(adea_sim PRIVATE -fno-tree-slp-vectorize)
+# The loop vectoriser does the same to a loop of rotations (the world's sensing places a body's
+# eight sensors in one), so the world's physics, whose loops are short, is built without it.
+set_source_files_properties(world_physics.cpp PROPERTIES COMPILE_OPTIONS "-fno-tree-loop-vectorize")

@@ -140,49 +140,105 @@ void check_bodies_fit(const WorldParams& p, std::uint32_t robots) {
   }
 }
 
-// ---- BodyGrid ---------------------------------------------------------------------------------
+// ---- Sensing ----------------------------------------------------------------------------------
 
-void BodyGrid::reset(float half_extent_mm, float cell_mm) {
-  origin_ = -half_extent_mm;
-  inv_cell_ = 1.0f / cell_mm;
-  side_ = std::max(1, static_cast<int>(std::ceil(2.0f * half_extent_mm / cell_mm)));
-  cells_.assign(static_cast<std::size_t>(side_) * static_cast<std::size_t>(side_), {});
+namespace {
+
+// Slack on sense()'s culls, so that float rounding (of a sensor's offset from its body's centre,
+// a few float steps at the arena's scale) can never cull what a sensor would see: a body or the
+// wall that close to the cull's edge reads nothing anyway, and is then placed and read exactly.
+float sense_slack_mm(float arena_radius_mm) {
+  return 1.0f + 16.0f * arena_radius_mm * FLT_EPSILON;
 }
 
-void BodyGrid::clear() {
-  for (auto& cell : cells_) {
-    cell.clear(); // keeps its capacity: rebuilding each tick allocates nothing once warm
+// The 8 sensors of one body while it is sensed, and the nearest distance each has seen. A sensor
+// is placed (its field of view rotated into the world) only once something may be in its view,
+// which most sensors of most bodies never are; its distances are those sim/sensor_geometry.hpp
+// computes, folded by std::min as the nearest of the wall, then of the bodies in any order (the
+// minimum does not depend on the order; a NaN, which no distance is, would be kept from the wall
+// and dropped from a body either way).
+class SensorViews {
+public:
+  SensorViews(const std::array<SensorGeometry, 8>& sensors, float cos_half_aperture,
+              const Pose& body)
+      : sensors_(sensors), cos_half_aperture_(cos_half_aperture), body_(body) {
+    distance_.fill(kNothingSeen);
   }
-}
 
-int BodyGrid::coord(float v) const {
-  // Clamped in float first, so that a body pushed outside the square (or a huge query radius)
-  // lands in a border cell without overflowing the integer conversion.
-  const float c = std::clamp((v - origin_) * inv_cell_, 0.0f, static_cast<float>(side_ - 1));
-  return static_cast<int>(c);
-}
-
-void BodyGrid::insert(std::uint32_t id, Vec2 p) {
-  cells_[static_cast<std::size_t>(coord(p.y) * side_ + coord(p.x))].push_back(id);
-}
-
-void BodyGrid::rebuild(const std::vector<Pose>& poses) {
-  clear();
-  for (std::uint32_t i = 0; i < poses.size(); ++i) {
-    insert(i, poses[i].position_mm);
+  // The wall, for the sensors whose apex is in its range (wall_distance()'s own first test).
+  void see_wall(const SensedCircle& wall) {
+    place_origins();
+    for (std::size_t k = 0; k < kSensors; ++k) {
+      if (!(norm2(origin_[k]) < wall.within_range2)) {
+        distance_[k] = wall_distance<ScalarLane>(view(k), wall);
+      }
+    }
   }
+
+  // A body centred at `centre`, for the sensors whose apex is within its reach (body_distance()'s
+  // own first test, on the same difference).
+  void see_body(Vec2 centre, const SensedCircle& body) {
+    place_origins();
+    for (std::size_t k = 0; k < kSensors; ++k) {
+      if (!(norm2(centre - origin_[k]) > body.reach2)) {
+        distance_[k] = std::min(distance_[k], body_distance<ScalarLane>(view(k), centre, body));
+      }
+    }
+  }
+
+  // Whether any sensor was placed: if none, every distance is kNothingSeen.
+  bool placed_any() const { return origins_placed_; }
+  const std::array<float, 8>& distances() const { return distance_; }
+
+private:
+  static constexpr std::size_t kSensors = 8;
+  void place_origins() {
+    if (!origins_placed_) {
+      for (std::size_t k = 0; k < kSensors; ++k) {
+        origin_[k] = sensor_origin(sensors_[k], body_);
+      }
+      origins_placed_ = true;
+    }
+  }
+  const FieldOfView& view(std::size_t k) {
+    const auto bit = static_cast<std::uint8_t>(1u << k);
+    if ((views_placed_ & bit) == 0) {
+      view_[k] = place_sensor(sensors_[k], body_, origin_[k], cos_half_aperture_);
+      views_placed_ |= bit;
+    }
+    return view_[k];
+  }
+
+  const std::array<SensorGeometry, 8>& sensors_;
+  float cos_half_aperture_;
+  const Pose& body_;
+  bool origins_placed_ = false;
+  std::uint8_t views_placed_ = 0; // bit k: view_[k] is placed
+  std::array<float, 8> distance_;
+  std::array<Vec2, 8> origin_;
+  std::array<FieldOfView, 8> view_;
+};
+
+} // namespace
+
+WorldPhysics::SenseReach::SenseReach(const WorldParams& p)
+    : wall(p.arena_radius_mm, p.table.range_mm()), body(p.body_radius_mm, p.table.range_mm()) {
+  // A sensor's apex lies within sensor_reach_mm - range of its body's centre.
+  const float slack = sense_slack_mm(p.arena_radius_mm);
+  wall_free_mm = p.arena_radius_mm - p.sensor_reach_mm - slack;
+  body_reach_mm = p.sensor_reach_mm + p.body_radius_mm + slack;
 }
 
 // ---- WorldPhysics -----------------------------------------------------------------------------
 
 WorldPhysics::WorldPhysics(WorldParams params, std::uint32_t robots, std::uint64_t seed)
-    : params_(std::move(params)), seed_(seed) {
+    : params_(std::move(params)), seed_(seed), reach_(params_) {
   const float radius = params_.arena_radius_mm;
   // Bodies are separated to a hair more than touching, so that float rounding of the projection
   // can never leave them a hair overlapping: 1 um, or a few float steps at the arena's scale.
   contact_skin_mm_ = 1e-3f + 8.0f * radius * FLT_EPSILON;
   // One cell per sensor reach: a body's sensing looks at the 3 x 3 cells round it.
-  grid_.reset(radius, params_.sensor_reach_mm + params_.body_radius_mm);
+  grid_.reset(radius, params_.sensor_reach_mm + params_.body_radius_mm, robots);
 
   gains_.resize(robots);
   for (std::uint32_t i = 0; i < robots; ++i) {
@@ -192,6 +248,7 @@ WorldPhysics::WorldPhysics(WorldParams params, std::uint32_t robots, std::uint64
     gains_[i].right = gain(rng, params_.wheel_gain_sd);
   }
   place_bodies(robots);
+  grid_.rebuild(poses_); // each cell in id order, as contact resolution visits them
   previous_ = poses_;
   reverted_.assign(robots, 0);
 }
@@ -356,23 +413,33 @@ void WorldPhysics::note_unresolved(std::uint32_t i) {
   });
 }
 
-std::array<std::uint16_t, 8> WorldPhysics::sense(std::uint32_t robot) const {
+ProximityReadings WorldPhysics::sense(std::uint32_t robot) const {
   const Pose& me = poses_.at(robot);
+  SensorViews views(params_.sensors, params_.cos_half_aperture, me);
+  const Vec2 centre = me.position_mm;
+  if (!(reach_.wall_free_mm > 0.0f && norm2(centre) < reach_.wall_free_mm * reach_.wall_free_mm)) {
+    views.see_wall(reach_.wall);
+  }
+  // One query for all eight sensors: the bodies near enough for any of them to see.
+  const float body_reach2 = reach_.body_reach_mm * reach_.body_reach_mm;
+  grid_.for_each_near(centre, reach_.body_reach_mm, [&](std::uint32_t j) {
+    const Vec2 other = poses_[j].position_mm;
+    if (j != robot && norm2(other - centre) <= body_reach2) {
+      views.see_body(other, reach_.body);
+    }
+  });
+  // Nothing in any view reads 0 on every sensor whatever the noise: no stream is needed.
+  return views.placed_any() ? readings(robot, views.distances()) : ProximityReadings{};
+}
+
+ProximityReadings WorldPhysics::readings(std::uint32_t robot,
+                                         const std::array<float, 8>& distance_mm) const {
   const SensorTable& table = params_.table;
-  const float range = table.range_mm();
-  const float radius = params_.arena_radius_mm;
   Rng rng(
       derive_seed(seed_, robot, StreamPurpose::world, stream_counter(WorldStream::sensing, tick_)));
-  std::array<std::uint16_t, 8> out{};
+  ProximityReadings out{};
   for (std::size_t k = 0; k < out.size(); ++k) {
-    const FieldOfView fov = place_sensor(params_.sensors[k], me, params_.cos_half_aperture);
-    float d = wall_distance(fov, radius, range); // culls by the same squared distance first
-    // body_distance() culls by squared distance before any other arithmetic.
-    grid_.for_each_near(fov.origin, range + params_.body_radius_mm, [&](std::uint32_t j) {
-      if (j != robot) {
-        d = std::min(d, body_distance(fov, poses_[j].position_mm, params_.body_radius_mm, range));
-      }
-    });
+    const float d = distance_mm[k];
     // Drawn for every sensor, seen or not, so that sensor k always takes the k-th draw. A
     // reading of 0 stays 0 whatever the draw (z is finite): skip its log and cos.
     const float raw = table.raw_at(d) * gains_[robot].sensor;
@@ -385,6 +452,18 @@ std::array<std::uint16_t, 8> WorldPhysics::sense(std::uint32_t robot) const {
     out[k] = static_cast<std::uint16_t>(std::lround(std::clamp(noisy, 0.0f, epuck::kRawFullScale)));
   }
   return out;
+}
+
+void WorldPhysics::sense_range(std::uint32_t first, std::uint32_t last,
+                               std::span<ProximityReadings> out) const {
+  if (!(first <= last && last <= robots() && out.size() >= last - first)) {
+    throw std::invalid_argument("WorldPhysics::sense_range: robots " + std::to_string(first) +
+                                ".." + std::to_string(last) + " of " + std::to_string(robots()) +
+                                " into " + std::to_string(out.size()) + " readings");
+  }
+  for (std::uint32_t i = first; i < last; ++i) {
+    out[i - first] = sense(i);
+  }
 }
 
 void WorldPhysics::neighbours(std::uint32_t robot, float range_mm,

@@ -8,12 +8,15 @@
 // commands given); every random draw comes from a stream (seed, robot, world, counter).
 #include <array>
 #include <cstdint>
+#include <span>
 #include <vector>
 
 #include "adea/world_config.pb.h"
+#include "sim/body_grid.hpp"
 #include "sim/epuck.hpp"
 #include "sim/kinematics.hpp"
 #include "sim/model.hpp"
+#include "sim/sensor_geometry.hpp"
 #include "sim/sensor_table.hpp"
 #include "sim/vec2.hpp"
 
@@ -87,36 +90,8 @@ struct Contact {
   auto operator<=>(const Contact&) const = default;
 };
 
-// A uniform grid of body ids over the arena's bounding square, so that contact, sensing and
-// neighbour queries visit only the cells within reach instead of every body (the world must
-// scale to 1000 robots). Positions outside the square fall in its border cells.
-class BodyGrid {
-public:
-  void reset(float half_extent_mm, float cell_mm);
-  void clear();
-  void insert(std::uint32_t id, Vec2 p);
-  void rebuild(const std::vector<Pose>& poses);
-  // Calls f(id) for every body in the cells overlapping the square of half side `radius` round
-  // `p`: a superset of the bodies within `radius`, which the caller culls by squared distance.
-  template <class F> void for_each_near(Vec2 p, float radius, F&& f) const {
-    const int x0 = coord(p.x - radius), x1 = coord(p.x + radius);
-    const int y0 = coord(p.y - radius), y1 = coord(p.y + radius);
-    for (int y = y0; y <= y1; ++y) {
-      for (int x = x0; x <= x1; ++x) {
-        for (const std::uint32_t id : cells_[static_cast<std::size_t>(y * side_ + x)]) {
-          f(id);
-        }
-      }
-    }
-  }
-
-private:
-  int coord(float v) const;
-  float origin_ = 0.0f;
-  float inv_cell_ = 1.0f;
-  int side_ = 1;
-  std::vector<std::vector<std::uint32_t>> cells_{1};
-};
+// The 8 raw proximity readings of one robot, ps0..ps7 (0..4095).
+using ProximityReadings = std::array<std::uint16_t, 8>;
 
 class WorldPhysics {
 public:
@@ -152,7 +127,13 @@ public:
   // sensor_noise_scale; clamped to [0, 4095] and rounded. The noise comes from the stream
   // (seed, robot, world, sensing | tick): the same state gives the same readings, whatever the
   // order or number of calls.
-  std::array<std::uint16_t, 8> sense(std::uint32_t robot) const;
+  ProximityReadings sense(std::uint32_t robot) const;
+  // sense() of robots first..last-1 into out[0..last-first-1] (std::invalid_argument unless
+  // first <= last <= robots() and out holds last - first readings). Thread-safe: it reads the
+  // world and writes only `out` (its scratch is its own, each robot's noise its own stream), so
+  // calls on disjoint ranges may run concurrently with each other and with the other const
+  // members, though not with step() or set_pose(s).
+  void sense_range(std::uint32_t first, std::uint32_t last, std::span<ProximityReadings> out) const;
 
   // Robots (ascending ids, excluding `robot`) whose centres lie within `range_mm` of its centre.
   void neighbours(std::uint32_t robot, float range_mm, std::vector<std::uint32_t>& out) const;
@@ -171,16 +152,29 @@ private:
     float left = 1.0f;
     float right = 1.0f;
   };
+  // What sense() culls by, from WorldParams: formed once per world rather than per robot.
+  struct SenseReach {
+    explicit SenseReach(const WorldParams& p);
+    SensedCircle wall; // the arena's wall, as the sensors see it
+    SensedCircle body; // any body, as the sensors see it
+    // A body whose centre lies nearer the arena's centre than this has every sensor out of the
+    // wall's range (<= 0 where the wall is in range of every point).
+    float wall_free_mm;
+    // No sensor of a body sees another whose centre lies farther than this from its own.
+    float body_reach_mm;
+  };
   void place_bodies(std::uint32_t robots);
   bool overlaps_any(std::uint32_t robot, Vec2 p) const;
   Pose checked_pose(std::uint32_t robot, const Pose& pose) const;
   void resolve_contacts();
   void note_unresolved(std::uint32_t robot); // into contacts_
+  ProximityReadings readings(std::uint32_t robot, const std::array<float, 8>& distance_mm) const;
 
   WorldParams params_;
   std::uint64_t seed_;
   std::uint64_t tick_ = 0;
   float contact_skin_mm_ = 0.0f;
+  SenseReach reach_; // from params_, for sense()
   std::vector<Pose> poses_;
   std::vector<Pose> previous_;
   std::vector<Gains> gains_;

@@ -11,7 +11,8 @@ adea_add_test(test_sim LABELS sim unit LIBS adea_sim SOURCES
   sensor_geometry_test.cpp
   sensor_table_test.cpp
   world_digest_test.cpp
-  world_physics_test.cpp)
+  world_physics_test.cpp
+  world_sense_reference_test.cpp)
 
 # Results are the same bytes on any x86-64 or ARM only if the model's float operations are not
 # fused into multiply-adds, which GCC does in places in spite of -ffp-contract=off (see

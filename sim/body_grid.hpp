@@ -1,0 +1,64 @@
+#pragma once
+// A uniform grid of body ids over the arena's bounding square, so that contact, sensing and
+// neighbour queries visit only the cells within reach instead of every body (the world must
+// scale to 10 000 robots). Positions outside the square fall in its border cells.
+//
+// Each cell is a list threaded through one array per body (its first body, each body's next), so
+// that rebuilding it every tick writes two arrays and allocates nothing, and a query walks a few
+// contiguous heads. The order in which for_each_near() visits bodies is part of the world's
+// results (contact resolution is sequential): cells row by row, a cell's bodies by ascending id.
+#include <algorithm>
+#include <cstdint>
+#include <vector>
+
+#include "sim/kinematics.hpp"
+#include "sim/vec2.hpp"
+
+namespace adea::sim {
+
+class BodyGrid {
+public:
+  // Cells of `cell_mm` covering [-half_extent_mm, half_extent_mm]^2, for bodies 0..bodies-1; empty.
+  void reset(float half_extent_mm, float cell_mm, std::uint32_t bodies);
+  void clear();
+  // Files body `id` at `p` first in its cell (for placing bodies one by one, where the order does
+  // not matter; rebuild() restores it).
+  void insert(std::uint32_t id, Vec2 p);
+  // Files every body of `poses` (one per id, at most `bodies`), each cell by ascending id.
+  void rebuild(const std::vector<Pose>& poses);
+
+  // Calls f(id) for every body in the cells overlapping the square of half side `radius` round
+  // `p`: a superset of the bodies within `radius`, which the caller culls by squared distance.
+  template <class F> void for_each_near(Vec2 p, float radius, F&& f) const {
+    const int x0 = coord(p.x - radius), x1 = coord(p.x + radius);
+    const int y0 = coord(p.y - radius), y1 = coord(p.y + radius);
+    for (int y = y0; y <= y1; ++y) {
+      const std::int32_t* row = head_.data() + static_cast<std::ptrdiff_t>(y) * side_;
+      for (int x = x0; x <= x1; ++x) {
+        for (std::int32_t id = row[x]; id != kEnd; id = next_[static_cast<std::size_t>(id)]) {
+          f(static_cast<std::uint32_t>(id));
+        }
+      }
+    }
+  }
+
+private:
+  static constexpr std::int32_t kEnd = -1;
+  int coord(float v) const {
+    // Clamped in float first, so that a body pushed outside the square (or a huge query radius)
+    // lands in a border cell without overflowing the integer conversion.
+    return static_cast<int>(
+        std::clamp((v - origin_) * inv_cell_, 0.0f, static_cast<float>(side_ - 1)));
+  }
+  std::size_t cell(Vec2 p) const {
+    return static_cast<std::size_t>(coord(p.y)) * static_cast<std::size_t>(side_) +
+           static_cast<std::size_t>(coord(p.x));
+  }
+  float origin_ = 0.0f;
+  float inv_cell_ = 1.0f;
+  int side_ = 1;
+  std::vector<std::int32_t> head_{kEnd}; // per cell: its first body, or kEnd
+  std::vector<std::int32_t> next_;       // per body: the next body in its cell, or kEnd
+};
+
+} // namespace adea::sim
