@@ -30,16 +30,27 @@ public:
   // Calls f(id) for every body in the cells overlapping the square of half side `radius` round
   // `p`: a superset of the bodies within `radius`, which the caller culls by squared distance.
   template <class F> void for_each_near(Vec2 p, float radius, F&& f) const {
+    any_near(p, radius, [&](std::uint32_t id) {
+      f(id);
+      return false;
+    });
+  }
+  // Whether pred(id) holds for some body for_each_near() would visit, in its order, stopping at
+  // the first.
+  template <class P> bool any_near(Vec2 p, float radius, P&& pred) const {
     const int x0 = coord(p.x - radius), x1 = coord(p.x + radius);
     const int y0 = coord(p.y - radius), y1 = coord(p.y + radius);
     for (int y = y0; y <= y1; ++y) {
       const std::int32_t* row = head_.data() + static_cast<std::ptrdiff_t>(y) * side_;
       for (int x = x0; x <= x1; ++x) {
         for (std::int32_t id = row[x]; id != kEnd; id = next_[static_cast<std::size_t>(id)]) {
-          f(static_cast<std::uint32_t>(id));
+          if (pred(static_cast<std::uint32_t>(id))) {
+            return true;
+          }
         }
       }
     }
+    return false;
   }
 
 private:

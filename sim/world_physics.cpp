@@ -57,6 +57,32 @@ ConfigError too_dense(const WorldParams& p, std::uint32_t robots) {
           format_number(100.0 * kMaxStartCoverage) + " % of the disc their centres may occupy)");
 }
 
+// Sorts `contacts` and drops repeats (the passes find a contact again in each pass it lasts). By
+// robot first, with a counting sort (every robot below `robots`), then each robot's few contacts
+// by other: linear in the contacts and robots, where one sort of them all was a tenth of a tick.
+void sort_unique(std::vector<Contact>& contacts, std::uint32_t robots,
+                 std::vector<std::uint32_t>& ends, std::vector<Contact>& by_robot) {
+  ends.assign(robots + std::size_t{1}, 0);
+  for (const Contact& c : contacts) {
+    ++ends[c.robot + std::size_t{1}];
+  }
+  for (std::uint32_t r = 0; r < robots; ++r) {
+    ends[r + std::size_t{1}] += ends[r]; // ends[r] is now where robot r's contacts begin
+  }
+  by_robot.resize(contacts.size());
+  for (const Contact& c : contacts) {
+    by_robot[ends[c.robot]++] = c; // ends[r] ends up where they end
+  }
+  contacts.clear();
+  auto begin = by_robot.begin();
+  for (std::uint32_t r = 0; r < robots; ++r) {
+    const auto end = by_robot.begin() + ends[r];
+    std::sort(begin, end);
+    contacts.insert(contacts.end(), begin, std::unique(begin, end));
+    begin = end;
+  }
+}
+
 } // namespace
 
 RobotTiming robot_timing(const proto::WorldConfig& c) {
@@ -250,7 +276,7 @@ WorldPhysics::WorldPhysics(WorldParams params, std::uint32_t robots, std::uint64
   place_bodies(robots);
   grid_.rebuild(poses_); // each cell in id order, as contact resolution visits them
   previous_ = poses_;
-  reverted_.assign(robots, 0);
+  suspected_.assign(robots, 0);
 }
 
 void WorldPhysics::place_bodies(std::uint32_t robots) {
@@ -278,11 +304,9 @@ void WorldPhysics::place_bodies(std::uint32_t robots) {
 
 bool WorldPhysics::overlaps_any(std::uint32_t robot, Vec2 p) const {
   const float touch = 2.0f * params_.body_radius_mm;
-  bool overlap = false;
-  grid_.for_each_near(p, touch, [&](std::uint32_t j) {
-    overlap = overlap || (j != robot && norm2(poses_[j].position_mm - p) < touch * touch);
+  return grid_.any_near(p, touch, [&](std::uint32_t j) {
+    return j != robot && norm2(poses_[j].position_mm - p) < touch * touch;
   });
-  return overlap;
 }
 
 void WorldPhysics::step(const std::vector<WheelSpeeds>& commands) {
@@ -305,8 +329,7 @@ void WorldPhysics::step(const std::vector<WheelSpeeds>& commands) {
     advance_pose(poses_[i], left, right, params_.axle_mm, params_.tick_s);
   }
   resolve_contacts();
-  std::sort(contacts_.begin(), contacts_.end());
-  contacts_.erase(std::unique(contacts_.begin(), contacts_.end()), contacts_.end());
+  sort_unique(contacts_, robots(), contact_ends_, contacts_by_robot_);
   ++tick_;
 }
 
@@ -368,31 +391,61 @@ void WorldPhysics::resolve_contacts() {
     }
   }
 
+  revert_unresolved(grid_current);
+}
+
+bool WorldPhysics::unresolved(std::uint32_t robot) const {
+  const Vec2 p = poses_[robot].position_mm;
+  const float wall = params_.arena_radius_mm - params_.body_radius_mm;
+  return norm2(p) > wall * wall || overlaps_any(robot, p);
+}
+
+void WorldPhysics::revert_unresolved(bool grid_current) {
   // The guarantee: a body still past the wall or overlapping keeps its previous position (valid,
   // by induction) and only turns, which a disc may always do. Reverting a body can uncover an
   // overlap with one that moved into its old place, so repeat; each round reverts at least one
   // more body (two reverted bodies never overlap), so this ends within n rounds.
-  std::fill(reverted_.begin(), reverted_.end(), std::uint8_t{0});
-  while (true) {
-    if (!grid_current) {
-      grid_.rebuild(poses_);
+  if (!grid_current) {
+    grid_.rebuild(poses_);
+  }
+  unresolved_.clear();
+  for (std::uint32_t i = 0; i < robots(); ++i) {
+    if (unresolved(i)) {
+      unresolved_.push_back(i);
     }
-    grid_current = false; // a round that finds nothing ends the loop; one that does reverts
-    bool any = false;
-    for (std::uint32_t i = 0; i < n; ++i) {
-      const Vec2 p = poses_[i].position_mm;
-      if (norm2(p) > wall * wall || overlaps_any(i, p)) {
-        reverted_[i] = 1;
-        any = true;
-        note_unresolved(i);
+  }
+  const float touch = 2.0f * params_.body_radius_mm;
+  while (!unresolved_.empty()) {
+    for (const std::uint32_t i : unresolved_) {
+      note_unresolved(i); // contacts_ is sorted in step(): the order of notes does not matter
+    }
+    for (const std::uint32_t i : unresolved_) {
+      poses_[i].position_mm = previous_[i].position_mm;
+    }
+    grid_.rebuild(poses_);
+    // Only the bodies just reverted moved, so a body left past the wall or overlapping is one of
+    // them or touches one of them now: the next round tests those, not every body.
+    suspects_.clear();
+    const auto suspect = [&](std::uint32_t j) {
+      if (suspected_[j] == 0) {
+        suspected_[j] = 1;
+        suspects_.push_back(j);
       }
+    };
+    for (const std::uint32_t i : unresolved_) {
+      const Vec2 p = poses_[i].position_mm;
+      suspect(i);
+      grid_.for_each_near(p, touch, [&](std::uint32_t j) {
+        if (j != i && norm2(poses_[j].position_mm - p) < touch * touch) {
+          suspect(j);
+        }
+      });
     }
-    if (!any) {
-      break;
-    }
-    for (std::uint32_t i = 0; i < n; ++i) {
-      if (reverted_[i] != 0) {
-        poses_[i].position_mm = previous_[i].position_mm;
+    unresolved_.clear();
+    for (const std::uint32_t j : suspects_) {
+      suspected_[j] = 0;
+      if (unresolved(j)) {
+        unresolved_.push_back(j);
       }
     }
   }

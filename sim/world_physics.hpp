@@ -167,6 +167,8 @@ private:
   bool overlaps_any(std::uint32_t robot, Vec2 p) const;
   Pose checked_pose(std::uint32_t robot, const Pose& pose) const;
   void resolve_contacts();
+  bool unresolved(std::uint32_t robot) const; // past the wall or overlapping a body
+  void revert_unresolved(bool grid_current);
   void note_unresolved(std::uint32_t robot); // into contacts_
   ProximityReadings readings(std::uint32_t robot, const std::array<float, 8>& distance_mm) const;
 
@@ -179,7 +181,12 @@ private:
   std::vector<Pose> previous_;
   std::vector<Gains> gains_;
   BodyGrid grid_; // always holds poses_; rebuilt whenever they change
-  std::vector<std::uint8_t> reverted_;
+  // revert_unresolved()'s scratch: the bodies of a round, those it tests next, and a mark per
+  // body (1: in suspects_), kept so that a tick allocates nothing once warm.
+  std::vector<std::uint32_t> unresolved_, suspects_;
+  std::vector<std::uint8_t> suspected_;
+  std::vector<std::uint32_t> contact_ends_; // step()'s scratch for sorting contacts_
+  std::vector<Contact> contacts_by_robot_;
   std::vector<Contact> contacts_;
 };
 
