@@ -12,13 +12,14 @@ adea_add_library(adea_sim
   ir_medium.cpp
   sensor_table.cpp
   workloads.cpp
-  world_physics.cpp)
+  world_physics.cpp
+  world_sensing.cpp)
 target_link_libraries(adea_sim PUBLIC adea_proto)
-# The batched evaluator is written in GCC vector types (sim/simd_lanes.hpp). Where a batch's width has
-# no square-root instruction its square roots are lane loops, which vectorise only without errno
-# (nothing reads it; the square roots are the same). Its vector types never leave the file, so
-# GCC's note that passing them changes the ABI on a host without AVX (-Wpsabi) does not apply.
-set_source_files_properties(batch_evaluation.cpp PROPERTIES COMPILE_OPTIONS
+# The batched evaluator and the world's sensing are written in GCC vector types
+# (sim/simd_lanes.hpp). Where a batch's width has no square-root instruction its square roots are
+# lane loops, which vectorise only without errno (nothing reads it; the square roots are the
+# same). Their vector types never leave the file, so GCC's note that passing them changes the ABI on a host without AVX (-Wpsabi) does not apply.
+set_source_files_properties(batch_evaluation.cpp world_sensing.cpp PROPERTIES COMPILE_OPTIONS
                             "-fno-math-errno;-Wno-psabi")
 # GCC 12's straight-line (SLP) vectoriser turns the complex-multiply shape of a 2-D rotation
 # (sim/vec2.hpp's rotate, used throughout) into vfmaddsub in spite of -ffp-contract=off, so the

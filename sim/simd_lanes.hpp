@@ -7,8 +7,8 @@
 // computes the same bits as the scalar code. Comparisons give masks of -1 (true) or 0; `m ? a :
 // b` selects lane by lane.
 //
-// Only sim/batch_evaluation.cpp includes this, and everything here has internal linkage: the
-// bodies depend on the instruction set the file is built for.
+// Only sim/batch_evaluation.cpp and sim/world_sensing.cpp include this, and everything here has
+// internal linkage: the bodies depend on the instruction set the file is built for.
 #include <cstdint>
 #include <cstring>
 

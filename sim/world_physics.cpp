@@ -10,6 +10,7 @@
 #include "sim/random_pose.hpp"
 #include "sim/rng.hpp"
 #include "sim/sensor_geometry.hpp"
+#include "sim/world_sensing.hpp"
 
 namespace adea::sim {
 
@@ -177,78 +178,11 @@ float sense_slack_mm(float arena_radius_mm) {
   return 1.0f + 16.0f * arena_radius_mm * FLT_EPSILON;
 }
 
-// The 8 sensors of one body while it is sensed, and the nearest distance each has seen. A sensor
-// is placed (its field of view rotated into the world) only once something may be in its view,
-// which most sensors of most bodies never are; its distances are those sim/sensor_geometry.hpp
-// computes, folded by std::min as the nearest of the wall, then of the bodies in any order (the
-// minimum does not depend on the order; a NaN, which no distance is, would be kept from the wall
-// and dropped from a body either way).
-class SensorViews {
-public:
-  SensorViews(const std::array<SensorGeometry, 8>& sensors, float cos_half_aperture,
-              const Pose& body)
-      : sensors_(sensors), cos_half_aperture_(cos_half_aperture), body_(body) {
-    distance_.fill(kNothingSeen);
-  }
-
-  // The wall, for the sensors whose apex is in its range (wall_distance()'s own first test).
-  void see_wall(const SensedCircle& wall) {
-    place_origins();
-    for (std::size_t k = 0; k < kSensors; ++k) {
-      if (!(norm2(origin_[k]) < wall.within_range2)) {
-        distance_[k] = wall_distance<ScalarLane>(view(k), wall);
-      }
-    }
-  }
-
-  // A body centred at `centre`, for the sensors whose apex is within its reach (body_distance()'s
-  // own first test, on the same difference).
-  void see_body(Vec2 centre, const SensedCircle& body) {
-    place_origins();
-    for (std::size_t k = 0; k < kSensors; ++k) {
-      if (!(norm2(centre - origin_[k]) > body.reach2)) {
-        distance_[k] = std::min(distance_[k], body_distance<ScalarLane>(view(k), centre, body));
-      }
-    }
-  }
-
-  // Whether any sensor was placed: if none, every distance is kNothingSeen.
-  bool placed_any() const { return origins_placed_; }
-  const std::array<float, 8>& distances() const { return distance_; }
-
-private:
-  static constexpr std::size_t kSensors = 8;
-  void place_origins() {
-    if (!origins_placed_) {
-      for (std::size_t k = 0; k < kSensors; ++k) {
-        origin_[k] = sensor_origin(sensors_[k], body_);
-      }
-      origins_placed_ = true;
-    }
-  }
-  const FieldOfView& view(std::size_t k) {
-    const auto bit = static_cast<std::uint8_t>(1u << k);
-    if ((views_placed_ & bit) == 0) {
-      view_[k] = place_sensor(sensors_[k], body_, origin_[k], cos_half_aperture_);
-      views_placed_ |= bit;
-    }
-    return view_[k];
-  }
-
-  const std::array<SensorGeometry, 8>& sensors_;
-  float cos_half_aperture_;
-  const Pose& body_;
-  bool origins_placed_ = false;
-  std::uint8_t views_placed_ = 0; // bit k: view_[k] is placed
-  std::array<float, 8> distance_;
-  std::array<Vec2, 8> origin_;
-  std::array<FieldOfView, 8> view_;
-};
-
 } // namespace
 
 WorldPhysics::SenseReach::SenseReach(const WorldParams& p)
-    : wall(p.arena_radius_mm, p.table.range_mm()), body(p.body_radius_mm, p.table.range_mm()) {
+    : ring(p.sensors, p.cos_half_aperture), wall(p.arena_radius_mm, p.table.range_mm()),
+      body(p.body_radius_mm, p.table.range_mm()) {
   // A sensor's apex lies within sensor_reach_mm - range of its body's centre.
   const float slack = sense_slack_mm(p.arena_radius_mm);
   wall_free_mm = p.arena_radius_mm - p.sensor_reach_mm - slack;
@@ -468,21 +402,39 @@ void WorldPhysics::note_unresolved(std::uint32_t i) {
 
 ProximityReadings WorldPhysics::sense(std::uint32_t robot) const {
   const Pose& me = poses_.at(robot);
-  SensorViews views(params_.sensors, params_.cos_half_aperture, me);
   const Vec2 centre = me.position_mm;
-  if (!(reach_.wall_free_mm > 0.0f && norm2(centre) < reach_.wall_free_mm * reach_.wall_free_mm)) {
-    views.see_wall(reach_.wall);
-  }
-  // One query for all eight sensors: the bodies near enough for any of them to see.
+  std::array<float, 8> distance;
+  distance.fill(kNothingSeen);
+  const float free = reach_.wall_free_mm;
+  bool wall_pending = !(free > 0.0f && norm2(centre) < free * free);
+  bool seen = wall_pending;
+  // The bodies near enough for any sensor to see, measured a few at a time: the buffer is this
+  // call's own, so that calls may run concurrently.
+  std::array<Vec2, 16> near;
+  std::size_t count = 0;
+  const auto measure = [&] {
+    ring_distances(reach_.ring, me, wall_pending ? &reach_.wall : nullptr, reach_.body,
+                   std::span(near).first(count), distance);
+    wall_pending = false;
+    count = 0;
+  };
+  // One query for all eight sensors.
   const float body_reach2 = reach_.body_reach_mm * reach_.body_reach_mm;
   grid_.for_each_near(centre, reach_.body_reach_mm, [&](std::uint32_t j) {
     const Vec2 other = poses_[j].position_mm;
     if (j != robot && norm2(other - centre) <= body_reach2) {
-      views.see_body(other, reach_.body);
+      near[count++] = other;
+      seen = true;
+      if (count == near.size()) {
+        measure();
+      }
     }
   });
-  // Nothing in any view reads 0 on every sensor whatever the noise: no stream is needed.
-  return views.placed_any() ? readings(robot, views.distances()) : ProximityReadings{};
+  if (wall_pending || count > 0) {
+    measure();
+  }
+  // Nothing in reach reads 0 on every sensor whatever the noise: no stream is needed.
+  return seen ? readings(robot, distance) : ProximityReadings{};
 }
 
 ProximityReadings WorldPhysics::readings(std::uint32_t robot,

@@ -19,6 +19,7 @@
 #include "sim/sensor_geometry.hpp"
 #include "sim/sensor_table.hpp"
 #include "sim/vec2.hpp"
+#include "sim/world_sensing.hpp"
 
 namespace adea::sim {
 
@@ -155,8 +156,9 @@ private:
   // What sense() culls by, from WorldParams: formed once per world rather than per robot.
   struct SenseReach {
     explicit SenseReach(const WorldParams& p);
-    SensedCircle wall; // the arena's wall, as the sensors see it
-    SensedCircle body; // any body, as the sensors see it
+    SensorRingColumns ring; // the eight sensors, as sensing loads them
+    SensedCircle wall;      // the arena's wall, as the sensors see it
+    SensedCircle body;      // any body, as the sensors see it
     // A body whose centre lies nearer the arena's centre than this has every sensor out of the
     // wall's range (<= 0 where the wall is in range of every point).
     float wall_free_mm;
