@@ -38,23 +38,39 @@ public:
   std::uint64_t deaf() const { return deaf_; }
 
 private:
+  // A packet on the air, as the queue orders it; its content waits in packets_.
   struct InFlight {
     double start_s, end_s;
     std::uint32_t sender;
     std::uint64_t number; // in order of transmission: the tie-break that keeps delivery ordered
-    proto::GenePacket packet;
   };
+  // std::push_heap's "less" for a queue whose top is the first by (end, number).
+  static bool later(const InFlight& a, const InFlight& b) {
+    return a.end_s > b.end_s || (a.end_s == b.end_s && a.number > b.number);
+  }
   struct AirTime {
     double start_s, end_s;
   };
   bool transmitting(std::uint32_t robot, double at_s) const;
   void forget_before(double horizon_s);
+  void deliver_one(const InFlight& f, const WorldPhysics& world, std::vector<IrDelivery>& out);
 
   float range_mm_;
   double air_time_s_;
   float loss_;
   std::uint64_t seed_;
-  std::deque<InFlight> in_flight_;          // ordered by (end, number)
+  // A heap with the first by (end, number) on top: a tick gathers several senders' packets robot
+  // by robot, so they arrive out of order, and a sorted insertion cost a move of every later
+  // packet (quadratic in a swarm's packets on the air).
+  std::vector<InFlight> in_flight_;
+  // The packets by number from packets_base_ on, each dropped from the front once it and those
+  // before it are delivered: a packet moves into place once and out once.
+  struct Stored {
+    proto::GenePacket packet;
+    bool delivered = false;
+  };
+  std::deque<Stored> packets_;
+  std::uint64_t packets_base_ = 0;
   std::vector<std::deque<AirTime>> recent_; // per robot: its packets still on air or just off
   std::uint64_t next_number_ = 0;
   std::uint64_t delivered_ = 0, lost_ = 0, deaf_ = 0;
