@@ -11,6 +11,7 @@ void BodyGrid::reset(float half_extent_mm, float cell_mm, std::uint32_t bodies) 
   side_ = std::max(1, static_cast<int>(std::ceil(2.0f * half_extent_mm / cell_mm)));
   head_.assign(static_cast<std::size_t>(side_) * static_cast<std::size_t>(side_), kEnd);
   next_.assign(bodies, kEnd);
+  cell_.assign(bodies, 0);
 }
 
 void BodyGrid::clear() {
@@ -18,7 +19,9 @@ void BodyGrid::clear() {
 }
 
 void BodyGrid::insert(std::uint32_t id, Vec2 p) {
-  std::int32_t& head = head_[cell(p)];
+  const std::size_t cell = cell_at(p);
+  std::int32_t& head = head_[cell];
+  cell_[id] = static_cast<std::uint32_t>(cell);
   next_[id] = head;
   head = static_cast<std::int32_t>(id);
 }

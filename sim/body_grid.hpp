@@ -27,6 +27,10 @@ public:
   // Files every body of `poses` (one per id, at most `bodies`), each cell by ascending id.
   void rebuild(const std::vector<Pose>& poses);
 
+  std::size_t cells() const { return head_.size(); }
+  // The cell body `id` is filed in.
+  std::size_t cell_of(std::uint32_t id) const { return cell_[id]; }
+
   // Calls f(id) for every body in the cells overlapping the square of half side `radius` round
   // `p`: a superset of the bodies within `radius`, which the caller culls by squared distance.
   template <class F> void for_each_near(Vec2 p, float radius, F&& f) const {
@@ -38,15 +42,25 @@ public:
   // Whether pred(id) holds for some body for_each_near() would visit, in its order, stopping at
   // the first.
   template <class P> bool any_near(Vec2 p, float radius, P&& pred) const {
+    return any_cell_near(p, radius, [&](std::size_t cell) {
+      for (std::int32_t id = head_[cell]; id != kEnd; id = next_[static_cast<std::size_t>(id)]) {
+        if (pred(static_cast<std::uint32_t>(id))) {
+          return true;
+        }
+      }
+      return false;
+    });
+  }
+  // Whether pred(cell) holds for some cell overlapping the square of half side `radius` round
+  // `p`, row by row, stopping at the first.
+  template <class P> bool any_cell_near(Vec2 p, float radius, P&& pred) const {
     const int x0 = coord(p.x - radius), x1 = coord(p.x + radius);
     const int y0 = coord(p.y - radius), y1 = coord(p.y + radius);
     for (int y = y0; y <= y1; ++y) {
-      const std::int32_t* row = head_.data() + static_cast<std::ptrdiff_t>(y) * side_;
+      const std::size_t row = static_cast<std::size_t>(y) * static_cast<std::size_t>(side_);
       for (int x = x0; x <= x1; ++x) {
-        for (std::int32_t id = row[x]; id != kEnd; id = next_[static_cast<std::size_t>(id)]) {
-          if (pred(static_cast<std::uint32_t>(id))) {
-            return true;
-          }
+        if (pred(row + static_cast<std::size_t>(x))) {
+          return true;
         }
       }
     }
@@ -61,7 +75,7 @@ private:
     return static_cast<int>(
         std::clamp((v - origin_) * inv_cell_, 0.0f, static_cast<float>(side_ - 1)));
   }
-  std::size_t cell(Vec2 p) const {
+  std::size_t cell_at(Vec2 p) const {
     return static_cast<std::size_t>(coord(p.y)) * static_cast<std::size_t>(side_) +
            static_cast<std::size_t>(coord(p.x));
   }
@@ -70,6 +84,7 @@ private:
   int side_ = 1;
   std::vector<std::int32_t> head_{kEnd}; // per cell: its first body, or kEnd
   std::vector<std::int32_t> next_;       // per body: the next body in its cell, or kEnd
+  std::vector<std::uint32_t> cell_;      // per body: its cell
 };
 
 } // namespace adea::sim

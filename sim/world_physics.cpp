@@ -210,7 +210,10 @@ WorldPhysics::WorldPhysics(WorldParams params, std::uint32_t robots, std::uint64
   place_bodies(robots);
   grid_.rebuild(poses_); // each cell in id order, as contact resolution visits them
   previous_ = poses_;
-  suspected_.assign(robots, 0);
+  suspects_.reset(robots);
+  unsettled_.reset(robots);
+  in_contact_.reset(robots);
+  unsettled_in_cell_.assign(grid_.cells(), 0);
 }
 
 void WorldPhysics::place_bodies(std::uint32_t robots) {
@@ -268,64 +271,110 @@ void WorldPhysics::step(const std::vector<WheelSpeeds>& commands) {
 }
 
 void WorldPhysics::resolve_contacts() {
-  const std::uint32_t n = robots();
-  const float touch = 2.0f * params_.body_radius_mm;
-  const float separated = touch + contact_skin_mm_;
-  const float wall = params_.arena_radius_mm - params_.body_radius_mm;
-  const float wall_inside = wall - contact_skin_mm_;
-
   // Projection (position-based dynamics, Jakobsen 2001): remove each contact's overlap along its
   // normal and keep the tangential motion, which is what makes bodies slide.
   // Whether grid_ holds the current positions: so after a pass that moved nothing.
   bool grid_current = false;
   for (int pass = 0; pass < kContactPasses; ++pass) {
-    grid_.rebuild(poses_);
-    bool moved = false;
-    for (std::uint32_t i = 0; i < n; ++i) {
-      const Vec2 centre = poses_[i].position_mm;
-      grid_.for_each_near(centre, touch, [&](std::uint32_t j) {
-        if (j <= i) {
-          return; // each pair once
-        }
-        Vec2& pi = poses_[i].position_mm;
-        Vec2& pj = poses_[j].position_mm;
-        const Vec2 between = pj - pi;
-        const float d2 = norm2(between);
-        if (!(d2 < touch * touch)) {
-          return;
-        }
-        const float d = std::sqrt(d2);
-        // Coincident centres (only ever by a freak of rounding): part along i's heading.
-        const Vec2 normal = d > 0.0f ? (1.0f / d) * between : poses_[i].heading;
-        const float overlap = separated - d;
-        // Each body gives back its share of the approach this tick: a body driven into one at
-        // rest stops against it instead of pushing it; two meeting head-on share the overlap.
-        const float ai = std::max(0.0f, dot(pi - previous_[i].position_mm, normal));
-        const float aj = std::max(0.0f, -dot(pj - previous_[j].position_mm, normal));
-        const float wi = ai + aj > 0.0f ? ai / (ai + aj) : 0.5f;
-        pi = pi - (wi * overlap) * normal;
-        pj = pj + ((1.0f - wi) * overlap) * normal;
-        moved = true;
-        contacts_.push_back({i, static_cast<std::int32_t>(j)});
-      });
-    }
-    // The wall last, so that a pass never ends with a body pushed through it.
-    for (std::uint32_t i = 0; i < n; ++i) {
-      Vec2& p = poses_[i].position_mm;
-      const float r2 = norm2(p);
-      if (r2 > wall * wall) {
-        p = (wall_inside / std::sqrt(r2)) * p;
-        moved = true;
-        contacts_.push_back({i, kWallContact});
-      }
-    }
-    if (!moved) {
+    if (!project_pass(pass == 0)) {
       grid_current = true;
       break;
     }
   }
-
   revert_unresolved(grid_current);
+}
+
+// A pass is Gauss-Seidel: each projection sees the ones before it, so its order is part of the
+// results, and a pass may skip only what cannot change them. Two bodies neither of which has been
+// in a contact since they were last found apart are apart still, at the same positions, so in the
+// same cells: after the first pass, a pass looks only at pairs with an unsettled body, one in a
+// contact in the last pass or so far in this one (most bodies touch nothing, or settle in a pass
+// or two, while a few wedged ones keep every pass going).
+void WorldPhysics::begin_pass(bool first) {
+  for (const std::uint32_t id : unsettled_.ids()) {
+    unsettled_in_cell_[grid_.cell_of(id)] = 0; // the cells of the grid it was counted in
+  }
+  unsettled_.clear();
+  grid_.rebuild(poses_);
+  if (!first) {
+    for (const std::uint32_t id : in_contact_.ids()) {
+      unsettle(id);
+    }
+  }
+  in_contact_.clear();
+}
+
+void WorldPhysics::unsettle(std::uint32_t id) {
+  if (unsettled_.insert(id)) {
+    ++unsettled_in_cell_[grid_.cell_of(id)];
+  }
+}
+
+void WorldPhysics::note_contact(std::uint32_t id, bool first) {
+  in_contact_.insert(id);
+  if (!first) {
+    unsettle(id); // from now on in this pass too
+  }
+}
+
+bool WorldPhysics::project_pass(bool first) {
+  const std::uint32_t n = robots();
+  const float touch = 2.0f * params_.body_radius_mm;
+  const float wall = params_.arena_radius_mm - params_.body_radius_mm;
+  const float wall_inside = wall - contact_skin_mm_;
+  begin_pass(first);
+  // In the first pass every body counts as unsettled: all of them have just driven.
+  const auto unsettled = [&](std::uint32_t id) { return first || unsettled_.contains(id); };
+  bool moved = false;
+  for (std::uint32_t i = 0; i < n; ++i) {
+    const Vec2 centre = poses_[i].position_mm;
+    if (!unsettled(i) && !grid_.any_cell_near(centre, touch, [&](std::size_t cell) {
+          return unsettled_in_cell_[cell] != 0;
+        })) {
+      continue; // nothing unsettled in the cells it would look at
+    }
+    grid_.for_each_near(centre, touch, [&](std::uint32_t j) {
+      // Each pair once; one of the two unsettled (i may become so on the way); overlapping.
+      if (j > i && (unsettled(i) || unsettled(j)) &&
+          norm2(poses_[j].position_mm - poses_[i].position_mm) < touch * touch) {
+        separate(i, j);
+        moved = true;
+        note_contact(i, first);
+        note_contact(j, first);
+        contacts_.push_back({i, static_cast<std::int32_t>(j)});
+      }
+    });
+  }
+  // The wall last, so that a pass never ends with a body pushed through it.
+  for (std::uint32_t i = 0; i < n; ++i) {
+    Vec2& p = poses_[i].position_mm;
+    const float r2 = norm2(p);
+    if (r2 > wall * wall) {
+      p = (wall_inside / std::sqrt(r2)) * p;
+      moved = true;
+      note_contact(i, first);
+      contacts_.push_back({i, kWallContact});
+    }
+  }
+  return moved;
+}
+
+void WorldPhysics::separate(std::uint32_t i, std::uint32_t j) {
+  const float separated = 2.0f * params_.body_radius_mm + contact_skin_mm_;
+  Vec2& pi = poses_[i].position_mm;
+  Vec2& pj = poses_[j].position_mm;
+  const Vec2 between = pj - pi;
+  const float d = std::sqrt(norm2(between));
+  // Coincident centres (only ever by a freak of rounding): part along i's heading.
+  const Vec2 normal = d > 0.0f ? (1.0f / d) * between : poses_[i].heading;
+  const float overlap = separated - d;
+  // Each body gives back its share of the approach this tick: a body driven into one at rest
+  // stops against it instead of pushing it; two meeting head-on share the overlap.
+  const float ai = std::max(0.0f, dot(pi - previous_[i].position_mm, normal));
+  const float aj = std::max(0.0f, -dot(pj - previous_[j].position_mm, normal));
+  const float wi = ai + aj > 0.0f ? ai / (ai + aj) : 0.5f;
+  pi = pi - (wi * overlap) * normal;
+  pj = pj + ((1.0f - wi) * overlap) * normal;
 }
 
 bool WorldPhysics::unresolved(std::uint32_t robot) const {
@@ -360,24 +409,17 @@ void WorldPhysics::revert_unresolved(bool grid_current) {
     // Only the bodies just reverted moved, so a body left past the wall or overlapping is one of
     // them or touches one of them now: the next round tests those, not every body.
     suspects_.clear();
-    const auto suspect = [&](std::uint32_t j) {
-      if (suspected_[j] == 0) {
-        suspected_[j] = 1;
-        suspects_.push_back(j);
-      }
-    };
     for (const std::uint32_t i : unresolved_) {
       const Vec2 p = poses_[i].position_mm;
-      suspect(i);
+      suspects_.insert(i);
       grid_.for_each_near(p, touch, [&](std::uint32_t j) {
         if (j != i && norm2(poses_[j].position_mm - p) < touch * touch) {
-          suspect(j);
+          suspects_.insert(j);
         }
       });
     }
     unresolved_.clear();
-    for (const std::uint32_t j : suspects_) {
-      suspected_[j] = 0;
+    for (const std::uint32_t j : suspects_.ids()) {
       if (unresolved(j)) {
         unresolved_.push_back(j);
       }
@@ -442,12 +484,13 @@ ProximityReadings WorldPhysics::readings(std::uint32_t robot,
   const SensorTable& table = params_.table;
   Rng rng(
       derive_seed(seed_, robot, StreamPurpose::world, stream_counter(WorldStream::sensing, tick_)));
+  const std::array<float, 8> table_raw = ring_raw(table, distance_mm);
   ProximityReadings out{};
   for (std::size_t k = 0; k < out.size(); ++k) {
     const float d = distance_mm[k];
     // Drawn for every sensor, seen or not, so that sensor k always takes the k-th draw. A
     // reading of 0 stays 0 whatever the draw (z is finite): skip its log and cos.
-    const float raw = table.raw_at(d) * gains_[robot].sensor;
+    const float raw = table_raw[k] * gains_[robot].sensor;
     if (raw == 0.0f) {
       rng.skip_normal();
       continue; // out[k] is 0

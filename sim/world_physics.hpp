@@ -13,6 +13,7 @@
 
 #include "adea/world_config.pb.h"
 #include "sim/body_grid.hpp"
+#include "sim/body_set.hpp"
 #include "sim/epuck.hpp"
 #include "sim/kinematics.hpp"
 #include "sim/model.hpp"
@@ -169,7 +170,12 @@ private:
   bool overlaps_any(std::uint32_t robot, Vec2 p) const;
   Pose checked_pose(std::uint32_t robot, const Pose& pose) const;
   void resolve_contacts();
-  bool unresolved(std::uint32_t robot) const; // past the wall or overlapping a body
+  bool project_pass(bool first); // whether it moved anything
+  void begin_pass(bool first);
+  void unsettle(std::uint32_t robot);
+  void note_contact(std::uint32_t robot, bool first);
+  void separate(std::uint32_t i, std::uint32_t j); // two overlapping bodies, by projection
+  bool unresolved(std::uint32_t robot) const;      // past the wall or overlapping a body
   void revert_unresolved(bool grid_current);
   void note_unresolved(std::uint32_t robot); // into contacts_
   ProximityReadings readings(std::uint32_t robot, const std::array<float, 8>& distance_mm) const;
@@ -183,10 +189,14 @@ private:
   std::vector<Pose> previous_;
   std::vector<Gains> gains_;
   BodyGrid grid_; // always holds poses_; rebuilt whenever they change
-  // revert_unresolved()'s scratch: the bodies of a round, those it tests next, and a mark per
-  // body (1: in suspects_), kept so that a tick allocates nothing once warm.
-  std::vector<std::uint32_t> unresolved_, suspects_;
-  std::vector<std::uint8_t> suspected_;
+  // The contact passes' bookkeeping (begin_pass()): the bodies in a contact in this pass, the
+  // bodies a pass must look at, and how many of those each cell holds. Kept, as the scratch of
+  // revert_unresolved() (the bodies of a round, and those it tests next) and of step(), so that a
+  // tick allocates nothing once warm.
+  BodySet in_contact_, unsettled_;
+  std::vector<std::uint32_t> unsettled_in_cell_;
+  std::vector<std::uint32_t> unresolved_;
+  BodySet suspects_;
   std::vector<std::uint32_t> contact_ends_; // step()'s scratch for sorting contacts_
   std::vector<Contact> contacts_by_robot_;
   std::vector<Contact> contacts_;

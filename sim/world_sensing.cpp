@@ -66,4 +66,11 @@ void ring_distances(const SensorRingColumns& ring, const Pose& body, const Sense
   std::memcpy(distance_mm.data(), &nearest, sizeof nearest);
 }
 
+std::array<float, 8> ring_raw(const SensorTable& table, const std::array<float, 8>& distance_mm) {
+  const F raw = table.raw_at<L>(load(distance_mm));
+  std::array<float, 8> out;
+  std::memcpy(out.data(), &raw, sizeof raw);
+  return out;
+}
+
 } // namespace adea::sim

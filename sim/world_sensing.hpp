@@ -8,6 +8,7 @@
 #include "sim/kinematics.hpp"
 #include "sim/model.hpp"
 #include "sim/sensor_geometry.hpp"
+#include "sim/sensor_table.hpp"
 #include "sim/vec2.hpp"
 
 namespace adea::sim {
@@ -27,5 +28,8 @@ struct SensorRingColumns {
 void ring_distances(const SensorRingColumns& ring, const Pose& body, const SensedCircle* wall,
                     const SensedCircle& bodies, std::span<const Vec2> others,
                     std::array<float, 8>& distance_mm);
+
+// table.raw_at(distance_mm[k]) for the eight sensors at once (SensorTable::raw_at lane by lane).
+std::array<float, 8> ring_raw(const SensorTable& table, const std::array<float, 8>& distance_mm);
 
 } // namespace adea::sim
