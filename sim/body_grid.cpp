@@ -15,7 +15,11 @@ void BodyGrid::reset(float half_extent_mm, float cell_mm, std::uint32_t bodies) 
 }
 
 void BodyGrid::clear() {
-  std::fill(head_.begin(), head_.end(), kEnd);
+  // Only the cells bodies were filed in (a body never filed names cell 0, empty or not): a large
+  // arena's cells outnumber its bodies, and rebuilding runs several times a tick.
+  for (const std::uint32_t cell : cell_) {
+    head_[cell] = kEnd;
+  }
 }
 
 void BodyGrid::insert(std::uint32_t id, Vec2 p) {
