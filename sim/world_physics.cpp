@@ -345,8 +345,9 @@ bool WorldPhysics::project_pass(bool first) {
       }
     });
   }
-  // The wall last, so that a pass never ends with a body pushed through it.
-  for (std::uint32_t i = 0; i < n; ++i) {
+  // The wall last, so that a pass never ends with a body pushed through it. A settled body has
+  // not moved since the wall last let it be; and each body meets the wall alone, in any order.
+  const auto wall_back = [&](std::uint32_t i) {
     Vec2& p = poses_[i].position_mm;
     const float r2 = norm2(p);
     if (r2 > wall * wall) {
@@ -354,6 +355,15 @@ bool WorldPhysics::project_pass(bool first) {
       moved = true;
       note_contact(i, first);
       contacts_.push_back({i, kWallContact});
+    }
+  };
+  if (first) {
+    for (std::uint32_t i = 0; i < n; ++i) {
+      wall_back(i);
+    }
+  } else {
+    for (const std::uint32_t i : unsettled_.ids()) {
+      wall_back(i); // note_contact() adds no new unsettled body here: i is one
     }
   }
   return moved;
