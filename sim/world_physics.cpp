@@ -171,9 +171,9 @@ void check_bodies_fit(const WorldParams& p, std::uint32_t robots) {
 
 namespace {
 
-// Slack on sense()'s culls, so that float rounding (of a sensor's offset from its body's centre,
-// a few float steps at the arena's scale) can never cull what a sensor would see: a body or the
-// wall that close to the cull's edge reads nothing anyway, and is then placed and read exactly.
+// Slack on sense()'s culls of whole bodies, so that float rounding (of a sensor's offset from its
+// body's centre, of positions at the arena's scale) can never cull what a sensor could see: what
+// lies within the slack past a cull's edge is measured like anything else (and reads nothing).
 float sense_slack_mm(float arena_radius_mm) {
   return 1.0f + 16.0f * arena_radius_mm * FLT_EPSILON;
 }

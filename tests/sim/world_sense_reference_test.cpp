@@ -63,10 +63,12 @@ int expect_reference_readings(const WorldPhysics& w, std::uint64_t seed, const c
   return seen;
 }
 
-WorldParams params(float arena_mm, float aperture_deg = 60.0f) {
+WorldParams params(float arena_mm, float aperture_deg = 60.0f, float body_radius_mm = 35.0f) {
   proto::WorldConfig c;
   c.set_arena_diameter_mm(arena_mm);
   c.set_sensor_aperture_deg(aperture_deg);
+  c.set_body_radius_mm(body_radius_mm);
+  c.set_axle_mm(std::min(53.0f, 2.0f * body_radius_mm));
   return make_world_params(c);
 }
 
@@ -114,13 +116,18 @@ TEST(WorldSenseReference, AwkwardLayoutsReadAsTheAllPairsReference) {
     float arena_mm;
     std::uint32_t robots;
     float aperture_deg;
+    float body_radius_mm;
   };
-  // The default arena; one narrower than a sensor's reach; a large one; wide and narrow views.
-  const Case cases[] = {{600.0f, 20, 60.0f},   {190.0f, 1, 60.0f},    {300.0f, 4, 60.0f},
-                        {3000.0f, 300, 60.0f}, {1000.0f, 60, 170.0f}, {1000.0f, 60, 5.0f}};
+  // The default arena; one narrower than a sensor's reach; a large one; wide and narrow views;
+  // small bodies, dozens of them within a sensor's reach of each (more than sense() measures at
+  // once).
+  const Case cases[] = {{600.0f, 20, 60.0f, 35.0f},   {190.0f, 1, 60.0f, 35.0f},
+                        {300.0f, 4, 60.0f, 35.0f},    {3000.0f, 300, 60.0f, 35.0f},
+                        {1000.0f, 60, 170.0f, 35.0f}, {1000.0f, 60, 5.0f, 35.0f},
+                        {300.0f, 150, 60.0f, 5.0f}};
   int seen = 0;
   for (const Case& c : cases) {
-    const WorldParams p = params(c.arena_mm, c.aperture_deg);
+    const WorldParams p = params(c.arena_mm, c.aperture_deg, c.body_radius_mm);
     for (std::uint64_t seed = 1; seed <= 20; ++seed) {
       WorldPhysics w(p, c.robots, seed);
       Rng rng(seed * 7919);
