@@ -29,13 +29,23 @@ constexpr std::uint64_t mix64(std::uint64_t z) {
   return z ^ (z >> 31);
 }
 
+// derive_seed() in two steps, for a caller that derives many streams of one (seed, robot,
+// purpose), one per counter (the world: a robot's streams of every tick): the family's part once,
+// then one mix per stream.
+constexpr std::uint64_t stream_family(std::uint64_t seed, std::uint64_t robot,
+                                      StreamPurpose purpose) {
+  std::uint64_t h = mix64(seed);
+  h = mix64(h ^ robot);
+  return mix64(h ^ static_cast<std::uint64_t>(purpose));
+}
+constexpr std::uint64_t family_seed(std::uint64_t family, std::uint64_t counter) {
+  return mix64(family ^ counter);
+}
+
 // The seed of the stream (seed, robot, purpose, counter).
 constexpr std::uint64_t derive_seed(std::uint64_t seed, std::uint64_t robot, StreamPurpose purpose,
                                     std::uint64_t counter = 0) {
-  std::uint64_t h = mix64(seed);
-  h = mix64(h ^ robot);
-  h = mix64(h ^ static_cast<std::uint64_t>(purpose));
-  return mix64(h ^ counter);
+  return family_seed(stream_family(seed, robot, purpose), counter);
 }
 
 // The high 64 bits of the 128-bit product a * b, from 32-bit halves: exact on any target,
@@ -92,7 +102,6 @@ constexpr void uniform01_pair(typename L::U x, typename L::F& a, typename L::F& 
   a = unit_of_24_bits<L>(x >> 40);
   b = unit_of_24_bits<L>((x >> 16) & 0xffffffu);
 }
-
 
 class Rng {
 public:

@@ -201,8 +201,10 @@ WorldPhysics::WorldPhysics(WorldParams params, std::uint32_t robots, std::uint64
   grid_.reset(radius, params_.sensor_reach_mm + params_.body_radius_mm, robots);
 
   gains_.resize(robots);
+  streams_.resize(robots);
   for (std::uint32_t i = 0; i < robots; ++i) {
-    Rng rng(derive_seed(seed_, i, StreamPurpose::world, stream_counter(WorldStream::gains, 0)));
+    streams_[i] = stream_family(seed_, i, StreamPurpose::world);
+    Rng rng(family_seed(streams_[i], stream_counter(WorldStream::gains, 0)));
     gains_[i].sensor = gain(rng, params_.sensor_gain_sd);
     gains_[i].left = gain(rng, params_.wheel_gain_sd);
     gains_[i].right = gain(rng, params_.wheel_gain_sd);
@@ -224,7 +226,7 @@ void WorldPhysics::place_bodies(std::uint32_t robots) {
   poses_.reserve(robots);
   grid_.clear();
   for (std::uint32_t i = 0; i < robots; ++i) {
-    Rng rng(derive_seed(seed_, i, StreamPurpose::world, stream_counter(WorldStream::placement, 0)));
+    Rng rng(family_seed(streams_[i], stream_counter(WorldStream::placement, 0)));
     for (int tries = 0;; ++tries) {
       if (tries == kMaxPlacementTries) {
         throw too_dense(params_, robots);
@@ -255,7 +257,7 @@ void WorldPhysics::step(const std::vector<WheelSpeeds>& commands) {
   contacts_.clear();
   const int max = params_.max_wheel_speed_steps_s;
   for (std::uint32_t i = 0; i < poses_.size(); ++i) {
-    Rng rng(derive_seed(seed_, i, StreamPurpose::world, stream_counter(WorldStream::motor, tick_)));
+    Rng rng(family_seed(streams_[i], stream_counter(WorldStream::motor, tick_)));
     // Drawn whatever the sd, so that switching the noise off changes no other draw.
     const float noise_left = 1.0f + params_.motor_noise_sd * rng.normal();
     const float noise_right = 1.0f + params_.motor_noise_sd * rng.normal();
@@ -492,8 +494,7 @@ ProximityReadings WorldPhysics::sense(std::uint32_t robot) const {
 ProximityReadings WorldPhysics::readings(std::uint32_t robot,
                                          const std::array<float, 8>& distance_mm) const {
   const SensorTable& table = params_.table;
-  Rng rng(
-      derive_seed(seed_, robot, StreamPurpose::world, stream_counter(WorldStream::sensing, tick_)));
+  Rng rng(family_seed(streams_[robot], stream_counter(WorldStream::sensing, tick_)));
   const std::array<float, 8> table_raw = ring_raw(table, distance_mm);
   ProximityReadings out{};
   for (std::size_t k = 0; k < out.size(); ++k) {

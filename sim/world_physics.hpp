@@ -188,7 +188,8 @@ private:
   std::vector<Pose> poses_;
   std::vector<Pose> previous_;
   std::vector<Gains> gains_;
-  BodyGrid grid_; // always holds poses_; rebuilt whenever they change
+  std::vector<std::uint64_t> streams_; // per robot: stream_family(seed, robot, world)
+  BodyGrid grid_;                      // always holds poses_; rebuilt whenever they change
   // The contact passes' bookkeeping (begin_pass()): the bodies in a contact in this pass, the
   // bodies a pass must look at, and how many of those each cell holds. Kept, as the scratch of
   // revert_unresolved() (the bodies of a round, and those it tests next) and of step(), so that a
