@@ -10,6 +10,7 @@
 #include "sim/random_pose.hpp"
 #include "sim/rng.hpp"
 #include "sim/sensor_geometry.hpp"
+#include "sim/world_sensing.hpp"
 
 namespace adea::sim {
 
@@ -55,6 +56,32 @@ ConfigError too_dense(const WorldParams& p, std::uint32_t robots) {
           " mm do not fit at random into an arena of diameter " +
           format_number(2.0 * p.arena_radius_mm) + " mm (they may cover at most " +
           format_number(100.0 * kMaxStartCoverage) + " % of the disc their centres may occupy)");
+}
+
+// Sorts `contacts` and drops repeats (the passes find a contact again in each pass it lasts). By
+// robot first, with a counting sort (every robot below `robots`), then each robot's few contacts
+// by other: linear in the contacts and robots, where one sort of them all was a tenth of a tick.
+void sort_unique(std::vector<Contact>& contacts, std::uint32_t robots,
+                 std::vector<std::uint32_t>& ends, std::vector<Contact>& by_robot) {
+  ends.assign(robots + std::size_t{1}, 0);
+  for (const Contact& c : contacts) {
+    ++ends[c.robot + std::size_t{1}];
+  }
+  for (std::uint32_t r = 0; r < robots; ++r) {
+    ends[r + std::size_t{1}] += ends[r]; // ends[r] is now where robot r's contacts begin
+  }
+  by_robot.resize(contacts.size());
+  for (const Contact& c : contacts) {
+    by_robot[ends[c.robot]++] = c; // ends[r] ends up where they end
+  }
+  contacts.clear();
+  auto begin = by_robot.begin();
+  for (std::uint32_t r = 0; r < robots; ++r) {
+    const auto end = by_robot.begin() + ends[r];
+    std::sort(begin, end);
+    contacts.insert(contacts.end(), begin, std::unique(begin, end));
+    begin = end;
+  }
 }
 
 } // namespace
@@ -140,60 +167,55 @@ void check_bodies_fit(const WorldParams& p, std::uint32_t robots) {
   }
 }
 
-// ---- BodyGrid ---------------------------------------------------------------------------------
+// ---- Sensing ----------------------------------------------------------------------------------
 
-void BodyGrid::reset(float half_extent_mm, float cell_mm) {
-  origin_ = -half_extent_mm;
-  inv_cell_ = 1.0f / cell_mm;
-  side_ = std::max(1, static_cast<int>(std::ceil(2.0f * half_extent_mm / cell_mm)));
-  cells_.assign(static_cast<std::size_t>(side_) * static_cast<std::size_t>(side_), {});
+namespace {
+
+// Slack on sense()'s culls of whole bodies, so that float rounding (of a sensor's offset from its
+// body's centre, of positions at the arena's scale) can never cull what a sensor could see: what
+// lies within the slack past a cull's edge is measured like anything else (and reads nothing).
+float sense_slack_mm(float arena_radius_mm) {
+  return 1.0f + 16.0f * arena_radius_mm * FLT_EPSILON;
 }
 
-void BodyGrid::clear() {
-  for (auto& cell : cells_) {
-    cell.clear(); // keeps its capacity: rebuilding each tick allocates nothing once warm
-  }
-}
+} // namespace
 
-int BodyGrid::coord(float v) const {
-  // Clamped in float first, so that a body pushed outside the square (or a huge query radius)
-  // lands in a border cell without overflowing the integer conversion.
-  const float c = std::clamp((v - origin_) * inv_cell_, 0.0f, static_cast<float>(side_ - 1));
-  return static_cast<int>(c);
-}
-
-void BodyGrid::insert(std::uint32_t id, Vec2 p) {
-  cells_[static_cast<std::size_t>(coord(p.y) * side_ + coord(p.x))].push_back(id);
-}
-
-void BodyGrid::rebuild(const std::vector<Pose>& poses) {
-  clear();
-  for (std::uint32_t i = 0; i < poses.size(); ++i) {
-    insert(i, poses[i].position_mm);
-  }
+WorldPhysics::SenseReach::SenseReach(const WorldParams& p)
+    : ring(p.sensors, p.cos_half_aperture), wall(p.arena_radius_mm, p.table.range_mm()),
+      body(p.body_radius_mm, p.table.range_mm()) {
+  // A sensor's apex lies within sensor_reach_mm - range of its body's centre.
+  const float slack = sense_slack_mm(p.arena_radius_mm);
+  wall_free_mm = p.arena_radius_mm - p.sensor_reach_mm - slack;
+  body_reach_mm = p.sensor_reach_mm + p.body_radius_mm + slack;
 }
 
 // ---- WorldPhysics -----------------------------------------------------------------------------
 
 WorldPhysics::WorldPhysics(WorldParams params, std::uint32_t robots, std::uint64_t seed)
-    : params_(std::move(params)), seed_(seed) {
+    : params_(std::move(params)), seed_(seed), reach_(params_) {
   const float radius = params_.arena_radius_mm;
   // Bodies are separated to a hair more than touching, so that float rounding of the projection
   // can never leave them a hair overlapping: 1 um, or a few float steps at the arena's scale.
   contact_skin_mm_ = 1e-3f + 8.0f * radius * FLT_EPSILON;
   // One cell per sensor reach: a body's sensing looks at the 3 x 3 cells round it.
-  grid_.reset(radius, params_.sensor_reach_mm + params_.body_radius_mm);
+  grid_.reset(radius, params_.sensor_reach_mm + params_.body_radius_mm, robots);
 
   gains_.resize(robots);
+  streams_.resize(robots);
   for (std::uint32_t i = 0; i < robots; ++i) {
-    Rng rng(derive_seed(seed_, i, StreamPurpose::world, stream_counter(WorldStream::gains, 0)));
+    streams_[i] = stream_family(seed_, i, StreamPurpose::world);
+    Rng rng(family_seed(streams_[i], stream_counter(WorldStream::gains, 0)));
     gains_[i].sensor = gain(rng, params_.sensor_gain_sd);
     gains_[i].left = gain(rng, params_.wheel_gain_sd);
     gains_[i].right = gain(rng, params_.wheel_gain_sd);
   }
   place_bodies(robots);
+  grid_.rebuild(poses_); // each cell in id order, as contact resolution visits them
   previous_ = poses_;
-  reverted_.assign(robots, 0);
+  suspects_.reset(robots);
+  unsettled_.reset(robots);
+  in_contact_.reset(robots);
+  unsettled_in_cell_.assign(grid_.cells(), 0);
 }
 
 void WorldPhysics::place_bodies(std::uint32_t robots) {
@@ -204,7 +226,7 @@ void WorldPhysics::place_bodies(std::uint32_t robots) {
   poses_.reserve(robots);
   grid_.clear();
   for (std::uint32_t i = 0; i < robots; ++i) {
-    Rng rng(derive_seed(seed_, i, StreamPurpose::world, stream_counter(WorldStream::placement, 0)));
+    Rng rng(family_seed(streams_[i], stream_counter(WorldStream::placement, 0)));
     for (int tries = 0;; ++tries) {
       if (tries == kMaxPlacementTries) {
         throw too_dense(params_, robots);
@@ -221,11 +243,9 @@ void WorldPhysics::place_bodies(std::uint32_t robots) {
 
 bool WorldPhysics::overlaps_any(std::uint32_t robot, Vec2 p) const {
   const float touch = 2.0f * params_.body_radius_mm;
-  bool overlap = false;
-  grid_.for_each_near(p, touch, [&](std::uint32_t j) {
-    overlap = overlap || (j != robot && norm2(poses_[j].position_mm - p) < touch * touch);
+  return grid_.any_near(p, touch, [&](std::uint32_t j) {
+    return j != robot && norm2(poses_[j].position_mm - p) < touch * touch;
   });
-  return overlap;
 }
 
 void WorldPhysics::step(const std::vector<WheelSpeeds>& commands) {
@@ -237,7 +257,7 @@ void WorldPhysics::step(const std::vector<WheelSpeeds>& commands) {
   contacts_.clear();
   const int max = params_.max_wheel_speed_steps_s;
   for (std::uint32_t i = 0; i < poses_.size(); ++i) {
-    Rng rng(derive_seed(seed_, i, StreamPurpose::world, stream_counter(WorldStream::motor, tick_)));
+    Rng rng(family_seed(streams_[i], stream_counter(WorldStream::motor, tick_)));
     // Drawn whatever the sd, so that switching the noise off changes no other draw.
     const float noise_left = 1.0f + params_.motor_noise_sd * rng.normal();
     const float noise_right = 1.0f + params_.motor_noise_sd * rng.normal();
@@ -248,94 +268,172 @@ void WorldPhysics::step(const std::vector<WheelSpeeds>& commands) {
     advance_pose(poses_[i], left, right, params_.axle_mm, params_.tick_s);
   }
   resolve_contacts();
-  std::sort(contacts_.begin(), contacts_.end());
-  contacts_.erase(std::unique(contacts_.begin(), contacts_.end()), contacts_.end());
+  sort_unique(contacts_, robots(), contact_ends_, contacts_by_robot_);
   ++tick_;
 }
 
 void WorldPhysics::resolve_contacts() {
-  const std::uint32_t n = robots();
-  const float touch = 2.0f * params_.body_radius_mm;
-  const float separated = touch + contact_skin_mm_;
-  const float wall = params_.arena_radius_mm - params_.body_radius_mm;
-  const float wall_inside = wall - contact_skin_mm_;
-
   // Projection (position-based dynamics, Jakobsen 2001): remove each contact's overlap along its
   // normal and keep the tangential motion, which is what makes bodies slide.
   // Whether grid_ holds the current positions: so after a pass that moved nothing.
   bool grid_current = false;
   for (int pass = 0; pass < kContactPasses; ++pass) {
-    grid_.rebuild(poses_);
-    bool moved = false;
-    for (std::uint32_t i = 0; i < n; ++i) {
-      const Vec2 centre = poses_[i].position_mm;
-      grid_.for_each_near(centre, touch, [&](std::uint32_t j) {
-        if (j <= i) {
-          return; // each pair once
-        }
-        Vec2& pi = poses_[i].position_mm;
-        Vec2& pj = poses_[j].position_mm;
-        const Vec2 between = pj - pi;
-        const float d2 = norm2(between);
-        if (!(d2 < touch * touch)) {
-          return;
-        }
-        const float d = std::sqrt(d2);
-        // Coincident centres (only ever by a freak of rounding): part along i's heading.
-        const Vec2 normal = d > 0.0f ? (1.0f / d) * between : poses_[i].heading;
-        const float overlap = separated - d;
-        // Each body gives back its share of the approach this tick: a body driven into one at
-        // rest stops against it instead of pushing it; two meeting head-on share the overlap.
-        const float ai = std::max(0.0f, dot(pi - previous_[i].position_mm, normal));
-        const float aj = std::max(0.0f, -dot(pj - previous_[j].position_mm, normal));
-        const float wi = ai + aj > 0.0f ? ai / (ai + aj) : 0.5f;
-        pi = pi - (wi * overlap) * normal;
-        pj = pj + ((1.0f - wi) * overlap) * normal;
-        moved = true;
-        contacts_.push_back({i, static_cast<std::int32_t>(j)});
-      });
-    }
-    // The wall last, so that a pass never ends with a body pushed through it.
-    for (std::uint32_t i = 0; i < n; ++i) {
-      Vec2& p = poses_[i].position_mm;
-      const float r2 = norm2(p);
-      if (r2 > wall * wall) {
-        p = (wall_inside / std::sqrt(r2)) * p;
-        moved = true;
-        contacts_.push_back({i, kWallContact});
-      }
-    }
-    if (!moved) {
+    if (!project_pass(pass == 0)) {
       grid_current = true;
       break;
     }
   }
+  revert_unresolved(grid_current);
+}
 
+// A pass is Gauss-Seidel: each projection sees the ones before it, so its order is part of the
+// results, and a pass may skip only what cannot change them. Two bodies neither of which has been
+// in a contact since they were last found apart are apart still, at the same positions, so in the
+// same cells: after the first pass, a pass looks only at pairs with an unsettled body, one in a
+// contact in the last pass or so far in this one (most bodies touch nothing, or settle in a pass
+// or two, while a few wedged ones keep every pass going).
+void WorldPhysics::begin_pass(bool first) {
+  for (const std::uint32_t id : unsettled_.ids()) {
+    unsettled_in_cell_[grid_.cell_of(id)] = 0; // the cells of the grid it was counted in
+  }
+  unsettled_.clear();
+  grid_.rebuild(poses_);
+  if (!first) {
+    for (const std::uint32_t id : in_contact_.ids()) {
+      unsettle(id);
+    }
+  }
+  in_contact_.clear();
+}
+
+void WorldPhysics::unsettle(std::uint32_t id) {
+  if (unsettled_.insert(id)) {
+    ++unsettled_in_cell_[grid_.cell_of(id)];
+  }
+}
+
+void WorldPhysics::note_contact(std::uint32_t id, bool first) {
+  in_contact_.insert(id);
+  if (!first) {
+    unsettle(id); // from now on in this pass too
+  }
+}
+
+bool WorldPhysics::project_pass(bool first) {
+  const std::uint32_t n = robots();
+  const float touch = 2.0f * params_.body_radius_mm;
+  const float wall = params_.arena_radius_mm - params_.body_radius_mm;
+  const float wall_inside = wall - contact_skin_mm_;
+  begin_pass(first);
+  // In the first pass every body counts as unsettled: all of them have just driven.
+  const auto unsettled = [&](std::uint32_t id) { return first || unsettled_.contains(id); };
+  bool moved = false;
+  for (std::uint32_t i = 0; i < n; ++i) {
+    const Vec2 centre = poses_[i].position_mm;
+    if (!unsettled(i) && !grid_.any_cell_near(centre, touch, [&](std::size_t cell) {
+          return unsettled_in_cell_[cell] != 0;
+        })) {
+      continue; // nothing unsettled in the cells it would look at
+    }
+    grid_.for_each_near(centre, touch, [&](std::uint32_t j) {
+      // Each pair once; one of the two unsettled (i may become so on the way); overlapping.
+      if (j > i && (unsettled(i) || unsettled(j)) &&
+          norm2(poses_[j].position_mm - poses_[i].position_mm) < touch * touch) {
+        separate(i, j);
+        moved = true;
+        note_contact(i, first);
+        note_contact(j, first);
+        contacts_.push_back({i, static_cast<std::int32_t>(j)});
+      }
+    });
+  }
+  // The wall last, so that a pass never ends with a body pushed through it. A settled body has
+  // not moved since the wall last let it be; and each body meets the wall alone, in any order.
+  const auto wall_back = [&](std::uint32_t i) {
+    Vec2& p = poses_[i].position_mm;
+    const float r2 = norm2(p);
+    if (r2 > wall * wall) {
+      p = (wall_inside / std::sqrt(r2)) * p;
+      moved = true;
+      note_contact(i, first);
+      contacts_.push_back({i, kWallContact});
+    }
+  };
+  if (first) {
+    for (std::uint32_t i = 0; i < n; ++i) {
+      wall_back(i);
+    }
+  } else {
+    for (const std::uint32_t i : unsettled_.ids()) {
+      wall_back(i); // note_contact() adds no new unsettled body here: i is one
+    }
+  }
+  return moved;
+}
+
+void WorldPhysics::separate(std::uint32_t i, std::uint32_t j) {
+  const float separated = 2.0f * params_.body_radius_mm + contact_skin_mm_;
+  Vec2& pi = poses_[i].position_mm;
+  Vec2& pj = poses_[j].position_mm;
+  const Vec2 between = pj - pi;
+  const float d = std::sqrt(norm2(between));
+  // Coincident centres (only ever by a freak of rounding): part along i's heading.
+  const Vec2 normal = d > 0.0f ? (1.0f / d) * between : poses_[i].heading;
+  const float overlap = separated - d;
+  // Each body gives back its share of the approach this tick: a body driven into one at rest
+  // stops against it instead of pushing it; two meeting head-on share the overlap.
+  const float ai = std::max(0.0f, dot(pi - previous_[i].position_mm, normal));
+  const float aj = std::max(0.0f, -dot(pj - previous_[j].position_mm, normal));
+  const float wi = ai + aj > 0.0f ? ai / (ai + aj) : 0.5f;
+  pi = pi - (wi * overlap) * normal;
+  pj = pj + ((1.0f - wi) * overlap) * normal;
+}
+
+bool WorldPhysics::unresolved(std::uint32_t robot) const {
+  const Vec2 p = poses_[robot].position_mm;
+  const float wall = params_.arena_radius_mm - params_.body_radius_mm;
+  return norm2(p) > wall * wall || overlaps_any(robot, p);
+}
+
+void WorldPhysics::revert_unresolved(bool grid_current) {
   // The guarantee: a body still past the wall or overlapping keeps its previous position (valid,
   // by induction) and only turns, which a disc may always do. Reverting a body can uncover an
   // overlap with one that moved into its old place, so repeat; each round reverts at least one
   // more body (two reverted bodies never overlap), so this ends within n rounds.
-  std::fill(reverted_.begin(), reverted_.end(), std::uint8_t{0});
-  while (true) {
-    if (!grid_current) {
-      grid_.rebuild(poses_);
+  if (!grid_current) {
+    grid_.rebuild(poses_);
+  }
+  unresolved_.clear();
+  for (std::uint32_t i = 0; i < robots(); ++i) {
+    if (unresolved(i)) {
+      unresolved_.push_back(i);
     }
-    grid_current = false; // a round that finds nothing ends the loop; one that does reverts
-    bool any = false;
-    for (std::uint32_t i = 0; i < n; ++i) {
+  }
+  const float touch = 2.0f * params_.body_radius_mm;
+  while (!unresolved_.empty()) {
+    for (const std::uint32_t i : unresolved_) {
+      note_unresolved(i); // contacts_ is sorted in step(): the order of notes does not matter
+    }
+    for (const std::uint32_t i : unresolved_) {
+      poses_[i].position_mm = previous_[i].position_mm;
+    }
+    grid_.rebuild(poses_);
+    // Only the bodies just reverted moved, so a body left past the wall or overlapping is one of
+    // them or touches one of them now: the next round tests those, not every body.
+    suspects_.clear();
+    for (const std::uint32_t i : unresolved_) {
       const Vec2 p = poses_[i].position_mm;
-      if (norm2(p) > wall * wall || overlaps_any(i, p)) {
-        reverted_[i] = 1;
-        any = true;
-        note_unresolved(i);
-      }
+      suspects_.insert(i);
+      grid_.for_each_near(p, touch, [&](std::uint32_t j) {
+        if (j != i && norm2(poses_[j].position_mm - p) < touch * touch) {
+          suspects_.insert(j);
+        }
+      });
     }
-    if (!any) {
-      break;
-    }
-    for (std::uint32_t i = 0; i < n; ++i) {
-      if (reverted_[i] != 0) {
-        poses_[i].position_mm = previous_[i].position_mm;
+    unresolved_.clear();
+    for (const std::uint32_t j : suspects_.ids()) {
+      if (unresolved(j)) {
+        unresolved_.push_back(j);
       }
     }
   }
@@ -356,26 +454,54 @@ void WorldPhysics::note_unresolved(std::uint32_t i) {
   });
 }
 
-std::array<std::uint16_t, 8> WorldPhysics::sense(std::uint32_t robot) const {
+ProximityReadings WorldPhysics::sense(std::uint32_t robot) const {
   const Pose& me = poses_.at(robot);
-  const SensorTable& table = params_.table;
-  const float range = table.range_mm();
-  const float radius = params_.arena_radius_mm;
-  Rng rng(
-      derive_seed(seed_, robot, StreamPurpose::world, stream_counter(WorldStream::sensing, tick_)));
-  std::array<std::uint16_t, 8> out{};
-  for (std::size_t k = 0; k < out.size(); ++k) {
-    const FieldOfView fov = place_sensor(params_.sensors[k], me, params_.cos_half_aperture);
-    float d = wall_distance(fov, radius, range); // culls by the same squared distance first
-    // body_distance() culls by squared distance before any other arithmetic.
-    grid_.for_each_near(fov.origin, range + params_.body_radius_mm, [&](std::uint32_t j) {
-      if (j != robot) {
-        d = std::min(d, body_distance(fov, poses_[j].position_mm, params_.body_radius_mm, range));
+  const Vec2 centre = me.position_mm;
+  std::array<float, 8> distance;
+  distance.fill(kNothingSeen);
+  const float free = reach_.wall_free_mm;
+  bool wall_pending = !(free > 0.0f && norm2(centre) < free * free);
+  bool seen = wall_pending;
+  // The bodies near enough for any sensor to see, measured a few at a time: the buffer is this
+  // call's own, so that calls may run concurrently.
+  std::array<Vec2, 16> near;
+  std::size_t count = 0;
+  const auto measure = [&] {
+    ring_distances(reach_.ring, me, wall_pending ? &reach_.wall : nullptr, reach_.body,
+                   std::span(near).first(count), distance);
+    wall_pending = false;
+    count = 0;
+  };
+  // One query for all eight sensors.
+  const float body_reach2 = reach_.body_reach_mm * reach_.body_reach_mm;
+  grid_.for_each_near(centre, reach_.body_reach_mm, [&](std::uint32_t j) {
+    const Vec2 other = poses_[j].position_mm;
+    if (j != robot && norm2(other - centre) <= body_reach2) {
+      near[count++] = other;
+      seen = true;
+      if (count == near.size()) {
+        measure();
       }
-    });
+    }
+  });
+  if (wall_pending || count > 0) {
+    measure();
+  }
+  // Nothing in reach reads 0 on every sensor whatever the noise: no stream is needed.
+  return seen ? readings(robot, distance) : ProximityReadings{};
+}
+
+ProximityReadings WorldPhysics::readings(std::uint32_t robot,
+                                         const std::array<float, 8>& distance_mm) const {
+  const SensorTable& table = params_.table;
+  Rng rng(family_seed(streams_[robot], stream_counter(WorldStream::sensing, tick_)));
+  const std::array<float, 8> table_raw = ring_raw(table, distance_mm);
+  ProximityReadings out{};
+  for (std::size_t k = 0; k < out.size(); ++k) {
+    const float d = distance_mm[k];
     // Drawn for every sensor, seen or not, so that sensor k always takes the k-th draw. A
     // reading of 0 stays 0 whatever the draw (z is finite): skip its log and cos.
-    const float raw = table.raw_at(d) * gains_[robot].sensor;
+    const float raw = table_raw[k] * gains_[robot].sensor;
     if (raw == 0.0f) {
       rng.skip_normal();
       continue; // out[k] is 0
@@ -385,6 +511,18 @@ std::array<std::uint16_t, 8> WorldPhysics::sense(std::uint32_t robot) const {
     out[k] = static_cast<std::uint16_t>(std::lround(std::clamp(noisy, 0.0f, epuck::kRawFullScale)));
   }
   return out;
+}
+
+void WorldPhysics::sense_range(std::uint32_t first, std::uint32_t last,
+                               std::span<ProximityReadings> out) const {
+  if (!(first <= last && last <= robots() && out.size() >= last - first)) {
+    throw std::invalid_argument("WorldPhysics::sense_range: robots " + std::to_string(first) +
+                                ".." + std::to_string(last) + " of " + std::to_string(robots()) +
+                                " into " + std::to_string(out.size()) + " readings");
+  }
+  for (std::uint32_t i = first; i < last; ++i) {
+    out[i - first] = sense(i);
+  }
 }
 
 void WorldPhysics::neighbours(std::uint32_t robot, float range_mm,
