@@ -135,6 +135,18 @@ public:
     return std::sqrt(-2.0 * std::log(u1)) * std::cos(2.0 * std::numbers::pi * u2);
   }
   float normal() { return static_cast<float>(normal_double()); }
+  // Two independent standard Gaussians from the same two uniforms: normal()'s value as `a` and its
+  // partner r sin(2 pi u2) as `b`, for half normal()'s cost a draw (one log, one sincos). Moves the
+  // stream on as normal() and skip_normal() do. The world's noise draws its readings and wheel
+  // factors two by two with it.
+  void normal_pair(float& a, float& b) {
+    const double u1 = 1.0 - uniform01_double();
+    const double u2 = uniform01_double();
+    const double r = std::sqrt(-2.0 * std::log(u1));
+    const double angle = 2.0 * std::numbers::pi * u2;
+    a = static_cast<float>(r * std::cos(angle));
+    b = static_cast<float>(r * std::sin(angle));
+  }
   // Moves the stream on exactly as normal() does, without computing the value.
   constexpr void skip_normal() {
     next_u64();

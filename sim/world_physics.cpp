@@ -259,8 +259,10 @@ void WorldPhysics::step(const std::vector<WheelSpeeds>& commands) {
   for (std::uint32_t i = 0; i < poses_.size(); ++i) {
     Rng rng(family_seed(streams_[i], stream_counter(WorldStream::motor, tick_)));
     // Drawn whatever the sd, so that switching the noise off changes no other draw.
-    const float noise_left = 1.0f + params_.motor_noise_sd * rng.normal();
-    const float noise_right = 1.0f + params_.motor_noise_sd * rng.normal();
+    float z_left = 0.0f, z_right = 0.0f;
+    rng.normal_pair(z_left, z_right);
+    const float noise_left = 1.0f + params_.motor_noise_sd * z_left;
+    const float noise_right = 1.0f + params_.motor_noise_sd * z_right;
     const float left = static_cast<float>(std::clamp(commands[i].left_steps_s, -max, max)) *
                        params_.mm_per_wheel_step * gains_[i].left * noise_left;
     const float right = static_cast<float>(std::clamp(commands[i].right_steps_s, -max, max)) *
@@ -497,18 +499,29 @@ ProximityReadings WorldPhysics::readings(std::uint32_t robot,
   Rng rng(family_seed(streams_[robot], stream_counter(WorldStream::sensing, tick_)));
   const std::array<float, 8> table_raw = ring_raw(table, distance_mm);
   ProximityReadings out{};
-  for (std::size_t k = 0; k < out.size(); ++k) {
-    const float d = distance_mm[k];
-    // Drawn for every sensor, seen or not, so that sensor k always takes the k-th draw. A
-    // reading of 0 stays 0 whatever the draw (z is finite): skip its log and cos.
-    const float raw = table_raw[k] * gains_[robot].sensor;
-    if (raw == 0.0f) {
+  static_assert(std::tuple_size_v<ProximityReadings> % 2 == 0);
+  for (std::size_t k = 0; k < out.size(); k += 2) {
+    // Sensors 2m and 2m+1 take the m-th Gaussian pair, drawn whether they see anything or not, so
+    // that every sensor's noise always comes from the same place in the stream. A reading of 0
+    // stays 0 whatever the draw (z is finite): a pair that only such readings take is skipped,
+    // its log and sincos unspent.
+    const float raw[2] = {table_raw[k] * gains_[robot].sensor,
+                          table_raw[k + 1] * gains_[robot].sensor};
+    if (raw[0] == 0.0f && raw[1] == 0.0f) {
       rng.skip_normal();
-      continue; // out[k] is 0
+      continue; // out[k] and out[k + 1] are 0
     }
-    const float z = rng.normal();
-    const float noisy = raw + table.noise_at(d) * raw * params_.sensor_noise_scale * z;
-    out[k] = static_cast<std::uint16_t>(std::lround(std::clamp(noisy, 0.0f, epuck::kRawFullScale)));
+    float z[2];
+    rng.normal_pair(z[0], z[1]);
+    for (std::size_t m = 0; m < 2; ++m) {
+      if (raw[m] != 0.0f) {
+        const float noise =
+            table.noise_at(distance_mm[k + m]) * raw[m] * params_.sensor_noise_scale;
+        const float noisy = raw[m] + noise * z[m];
+        out[k + m] =
+            static_cast<std::uint16_t>(std::lround(std::clamp(noisy, 0.0f, epuck::kRawFullScale)));
+      }
+    }
   }
   return out;
 }

@@ -1,7 +1,8 @@
 // The world's physics, sensing and IR medium pinned to the bit: long driven runs reduced to one
 // digest of every pose, contact, reading, neighbour list and IR delivery, tick by tick. The
 // digests were taken from the straightforward implementation (one grid query per sensor, a
-// vector per grid cell) before the world was made fast; any change to a result bit, to the order
+// vector per grid cell) before the world was made fast, and taken again once when its Gaussian
+// noise went to one pair per two draws (Rng::normal_pair, issue 18); any change to a result bit, to the order
 // of random draws or to the order of contacts changes them. If a change of results is intended,
 // take the new digests from the failure messages and say so in the commit.
 #include <algorithm>
@@ -122,18 +123,18 @@ struct Pinned {
 TEST(WorldDigest, LongRunsGiveThePinnedBits) {
   const Pinned pinned[] = {
       // The default arena, crowded: bodies in contact with the wall and each other all the time.
-      {{600.0f, 20, 1, 1500, 60.0f}, 0x1d0a9954b141f95dULL},
+      {{600.0f, 20, 1, 1500, 60.0f}, 0x4c39936b1d37d777ULL},
       // A dense small arena of 40.
-      {{800.0f, 40, 7, 600, 60.0f}, 0xa9876ff8d6f1ce4cULL},
+      {{800.0f, 40, 7, 600, 60.0f}, 0x634f4e1f80e77f2dULL},
       // The swarm's 128 robots in 2.4 m (bench_sim's BM_WorldTick).
-      {{2400.0f, 128, 3, 400, 60.0f}, 0xbf810f7c7ef43ba5ULL},
+      {{2400.0f, 128, 3, 400, 60.0f}, 0x3562cfbb11e15505ULL},
       // 2000 robots in 6 m: many grid cells, and several bodies per cell.
-      {{6000.0f, 2000, 5, 60, 60.0f}, 0x254b1d6932d6ecb5ULL},
+      {{6000.0f, 2000, 5, 60, 60.0f}, 0xfac638382e692855ULL},
       // An arena narrower than a sensor's reach (its wall in range of every point), few bodies.
-      {{300.0f, 3, 9, 800, 60.0f}, 0xe011aedbffd2adcfULL},
+      {{300.0f, 3, 9, 800, 60.0f}, 0x750461851d46d8ddULL},
       // Wide and narrow fields of view.
-      {{1000.0f, 50, 11, 400, 170.0f}, 0x73b0763b098bb7c1ULL},
-      {{1000.0f, 50, 13, 400, 10.0f}, 0x9c6fdeee54d57960ULL},
+      {{1000.0f, 50, 11, 400, 170.0f}, 0xd2e16b53254a1c26ULL},
+      {{1000.0f, 50, 13, 400, 10.0f}, 0x972fd98a56cd56faULL},
   };
   for (const Pinned& p : pinned) {
     const Scenario& s = p.scenario;

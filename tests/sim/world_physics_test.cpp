@@ -88,6 +88,27 @@ TEST(RngNormal, IsStandardAndDeterministic) {
   EXPECT_NEAR(beyond_two / double(kN), 0.0455, 0.006); // P(|z| > 2) of N(0, 1)
 }
 
+// normal_pair(): normal()'s value and its partner from the same two uniforms, the stream moved on
+// as one normal() moves it; the partner standard too, and uncorrelated with the first.
+TEST(RngNormal, APairIsNormalsValueAndAnIndependentPartner) {
+  Rng single(9), paired(9);
+  constexpr int kN = 20000;
+  double sum = 0.0, sum2 = 0.0, cross = 0.0;
+  for (int i = 0; i < kN; ++i) {
+    float a = 0.0f, b = 0.0f;
+    paired.normal_pair(a, b);
+    ASSERT_EQ(a, single.normal()) << "draw " << i;
+    sum += b;
+    sum2 += static_cast<double>(b) * b;
+    cross += static_cast<double>(a) * b;
+  }
+  const double mean = sum / kN;
+  EXPECT_NEAR(mean, 0.0, 0.03);
+  EXPECT_NEAR(std::sqrt(sum2 / kN - mean * mean), 1.0, 0.03);
+  EXPECT_NEAR(cross / kN, 0.0, 0.03); // E[ab] of independent standard normals
+  EXPECT_EQ(paired.next_u64(), single.next_u64());
+}
+
 // ---- Parameters -------------------------------------------------------------------------------
 
 TEST(WorldParams, DefaultsAreTheConfigsAndAllEightSensors) {

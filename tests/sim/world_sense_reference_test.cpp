@@ -29,6 +29,10 @@ ProximityReadings reference_sense(const WorldPhysics& w, std::uint64_t seed, std
   const float range = p.table.range_mm();
   Rng rng(derive_seed(seed, robot, StreamPurpose::world, sensing_counter(w.tick())));
   ProximityReadings out{};
+  float z[8];
+  for (std::size_t k = 0; k < 8; k += 2) {
+    rng.normal_pair(z[k], z[k + 1]); // sensors 2m and 2m+1 take the m-th pair, drawn for all
+  }
   for (std::size_t k = 0; k < out.size(); ++k) {
     const FieldOfView fov = place_sensor(p.sensors[k], w.pose(robot), p.cos_half_aperture);
     float d = wall_distance(fov, p.arena_radius_mm, range);
@@ -38,9 +42,8 @@ ProximityReadings reference_sense(const WorldPhysics& w, std::uint64_t seed, std
       }
     }
     const float raw = p.table.raw_at(d) * w.sensor_gain(robot);
-    const float z = rng.normal(); // drawn for every sensor
     if (raw != 0.0f) {
-      const float noisy = raw + p.table.noise_at(d) * raw * p.sensor_noise_scale * z;
+      const float noisy = raw + p.table.noise_at(d) * raw * p.sensor_noise_scale * z[k];
       out[k] = static_cast<std::uint16_t>(std::lround(std::clamp(noisy, 0.0f, 4095.0f)));
     }
   }
