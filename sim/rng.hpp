@@ -135,22 +135,21 @@ public:
     return std::sqrt(-2.0 * std::log(u1)) * std::cos(2.0 * std::numbers::pi * u2);
   }
   float normal() { return static_cast<float>(normal_double()); }
-  // Two independent standard Gaussians from the same two uniforms: normal()'s value as `a` and its
-  // partner r sin(2 pi u2) as `b`, for half normal()'s cost a draw (one log, one sincos). Moves the
-  // stream on as normal() and skip_normal() do. The world's noise draws its readings and wheel
-  // factors two by two with it.
+  // Two independent standard Gaussians: Marsaglia's polar method (Marsaglia and Bray 1964), a
+  // point drawn uniformly in the unit disc by rejection (about 21 % of the draws of the square
+  // fall outside), then scaled: one log and no trigonometry for two values. The world's noise
+  // draws its readings and wheel factors two by two with it.
   void normal_pair(float& a, float& b) {
-    const double u1 = 1.0 - uniform01_double();
-    const double u2 = uniform01_double();
-    const double r = std::sqrt(-2.0 * std::log(u1));
-    const double angle = 2.0 * std::numbers::pi * u2;
-    a = static_cast<float>(r * std::cos(angle));
-    b = static_cast<float>(r * std::sin(angle));
+    double u = 0.0, v = 0.0;
+    const double s = point_in_disc(u, v);
+    const double scale = std::sqrt(-2.0 * std::log(s) / s);
+    a = static_cast<float>(u * scale);
+    b = static_cast<float>(v * scale);
   }
-  // Moves the stream on exactly as normal() does, without computing the value.
-  constexpr void skip_normal() {
-    next_u64();
-    next_u64();
+  // Moves the stream on exactly as normal_pair() does, without the log.
+  void skip_normal_pair() {
+    double u = 0.0, v = 0.0;
+    point_in_disc(u, v);
   }
   // Uniform integer in [0, n), n > 0 (Lemire's multiply-shift; the bias is below 2^-32 for n <
   // 2^32).
@@ -160,6 +159,18 @@ public:
   constexpr const Xoshiro256Plus<std::uint64_t>& generator() const { return gen_; }
 
 private:
+  // A point (u, v) uniform in the unit disc without its centre, and its u^2 + v^2 in (0, 1).
+  double point_in_disc(double& u, double& v) {
+    for (;;) {
+      u = 2.0 * uniform01_double() - 1.0;
+      v = 2.0 * uniform01_double() - 1.0;
+      const double s = u * u + v * v;
+      if (s < 1.0 && s > 0.0) {
+        return s;
+      }
+    }
+  }
+
   Xoshiro256Plus<std::uint64_t> gen_{};
 };
 

@@ -504,11 +504,11 @@ ProximityReadings WorldPhysics::readings(std::uint32_t robot,
     // Sensors 2m and 2m+1 take the m-th Gaussian pair, drawn whether they see anything or not, so
     // that every sensor's noise always comes from the same place in the stream. A reading of 0
     // stays 0 whatever the draw (z is finite): a pair that only such readings take is skipped,
-    // its log and sincos unspent.
+    // its log unspent.
     const float raw[2] = {table_raw[k] * gains_[robot].sensor,
                           table_raw[k + 1] * gains_[robot].sensor};
     if (raw[0] == 0.0f && raw[1] == 0.0f) {
-      rng.skip_normal();
+      rng.skip_normal_pair();
       continue; // out[k] and out[k + 1] are 0
     }
     float z[2];

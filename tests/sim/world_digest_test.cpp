@@ -2,7 +2,7 @@
 // digest of every pose, contact, reading, neighbour list and IR delivery, tick by tick. The
 // digests were taken from the straightforward implementation (one grid query per sensor, a
 // vector per grid cell) before the world was made fast, and taken again once when its Gaussian
-// noise went to one pair per two draws (Rng::normal_pair, issue 18); any change to a result bit, to the order
+// noise went to pairs from Marsaglia's polar method (Rng::normal_pair, issue 18); any change to a result bit, to the order
 // of random draws or to the order of contacts changes them. If a change of results is intended,
 // take the new digests from the failure messages and say so in the commit.
 #include <algorithm>
@@ -123,18 +123,18 @@ struct Pinned {
 TEST(WorldDigest, LongRunsGiveThePinnedBits) {
   const Pinned pinned[] = {
       // The default arena, crowded: bodies in contact with the wall and each other all the time.
-      {{600.0f, 20, 1, 1500, 60.0f}, 0x4c39936b1d37d777ULL},
+      {{600.0f, 20, 1, 1500, 60.0f}, 0x7a76d064646f78b7ULL},
       // A dense small arena of 40.
-      {{800.0f, 40, 7, 600, 60.0f}, 0x634f4e1f80e77f2dULL},
+      {{800.0f, 40, 7, 600, 60.0f}, 0x2a69ab879a238071ULL},
       // The swarm's 128 robots in 2.4 m (bench_sim's BM_WorldTick).
-      {{2400.0f, 128, 3, 400, 60.0f}, 0x3562cfbb11e15505ULL},
+      {{2400.0f, 128, 3, 400, 60.0f}, 0x6214507f7bc8e6edULL},
       // 2000 robots in 6 m: many grid cells, and several bodies per cell.
-      {{6000.0f, 2000, 5, 60, 60.0f}, 0xfac638382e692855ULL},
+      {{6000.0f, 2000, 5, 60, 60.0f}, 0xc8becfe40a0e1c66ULL},
       // An arena narrower than a sensor's reach (its wall in range of every point), few bodies.
-      {{300.0f, 3, 9, 800, 60.0f}, 0x750461851d46d8ddULL},
+      {{300.0f, 3, 9, 800, 60.0f}, 0xae3e30c1ec916461ULL},
       // Wide and narrow fields of view.
-      {{1000.0f, 50, 11, 400, 170.0f}, 0xd2e16b53254a1c26ULL},
-      {{1000.0f, 50, 13, 400, 10.0f}, 0x972fd98a56cd56faULL},
+      {{1000.0f, 50, 11, 400, 170.0f}, 0x3eaa55deedf16631ULL},
+      {{1000.0f, 50, 13, 400, 10.0f}, 0xcd2b78b3cc5047ffULL},
   };
   for (const Pinned& p : pinned) {
     const Scenario& s = p.scenario;

@@ -88,25 +88,35 @@ TEST(RngNormal, IsStandardAndDeterministic) {
   EXPECT_NEAR(beyond_two / double(kN), 0.0455, 0.006); // P(|z| > 2) of N(0, 1)
 }
 
-// normal_pair(): normal()'s value and its partner from the same two uniforms, the stream moved on
-// as one normal() moves it; the partner standard too, and uncorrelated with the first.
-TEST(RngNormal, APairIsNormalsValueAndAnIndependentPartner) {
-  Rng single(9), paired(9);
+// normal_pair(): two standard Gaussians, uncorrelated, deterministic, and skip_normal_pair() moves
+// the stream on exactly as a pair does.
+TEST(RngNormal, PairsAreTwoIndependentStandardNormals) {
+  Rng paired(9), again(9), skipping(9);
   constexpr int kN = 20000;
-  double sum = 0.0, sum2 = 0.0, cross = 0.0;
+  double sum[2] = {0.0, 0.0}, sum2[2] = {0.0, 0.0}, cross = 0.0;
+  int beyond_two = 0;
   for (int i = 0; i < kN; ++i) {
-    float a = 0.0f, b = 0.0f;
-    paired.normal_pair(a, b);
-    ASSERT_EQ(a, single.normal()) << "draw " << i;
-    sum += b;
-    sum2 += static_cast<double>(b) * b;
-    cross += static_cast<double>(a) * b;
+    float z[2], w[2];
+    paired.normal_pair(z[0], z[1]);
+    again.normal_pair(w[0], w[1]);
+    ASSERT_EQ(z[0], w[0]);
+    ASSERT_EQ(z[1], w[1]);
+    skipping.skip_normal_pair();
+    for (int m = 0; m < 2; ++m) {
+      sum[m] += z[m];
+      sum2[m] += static_cast<double>(z[m]) * z[m];
+      beyond_two += std::fabs(z[m]) > 2.0f;
+    }
+    cross += static_cast<double>(z[0]) * z[1];
   }
-  const double mean = sum / kN;
-  EXPECT_NEAR(mean, 0.0, 0.03);
-  EXPECT_NEAR(std::sqrt(sum2 / kN - mean * mean), 1.0, 0.03);
-  EXPECT_NEAR(cross / kN, 0.0, 0.03); // E[ab] of independent standard normals
-  EXPECT_EQ(paired.next_u64(), single.next_u64());
+  for (int m = 0; m < 2; ++m) {
+    const double mean = sum[m] / kN;
+    EXPECT_NEAR(mean, 0.0, 0.03) << "value " << m; // 4 standard errors of 1/sqrt(20000)
+    EXPECT_NEAR(std::sqrt(sum2[m] / kN - mean * mean), 1.0, 0.03) << "value " << m;
+  }
+  EXPECT_NEAR(cross / kN, 0.0, 0.03);                  // E[ab] of independent normals
+  EXPECT_NEAR(beyond_two / (2.0 * kN), 0.0455, 0.005); // P(|z| > 2) of N(0, 1)
+  EXPECT_EQ(skipping.next_u64(), paired.next_u64());   // the same place in the stream
 }
 
 // ---- Parameters -------------------------------------------------------------------------------
