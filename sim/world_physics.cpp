@@ -60,7 +60,7 @@ ConfigError too_dense(const WorldParams& p, std::uint32_t robots) {
 
 // Sorts `contacts` and drops repeats (the passes find a contact again in each pass it lasts). By
 // robot first, with a counting sort (every robot below `robots`), then each robot's few contacts
-// by other: linear in the contacts and robots, where one sort of them all was a tenth of a tick.
+// by other: linear in the contacts and robots, where one sort of them all cost 5 % of a tick.
 void sort_unique(std::vector<Contact>& contacts, std::uint32_t robots,
                  std::vector<std::uint32_t>& ends, std::vector<Contact>& by_robot) {
   ends.assign(robots + std::size_t{1}, 0);
