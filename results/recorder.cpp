@@ -13,6 +13,10 @@ const char* Recorder::noun(Kind kind) {
   return kNouns[kind];
 }
 
+std::string Recorder::nth_row(Kind kind, std::uint64_t nth) {
+  return std::string(noun(kind)) + " " + std::to_string(nth + 1);
+}
+
 std::uint64_t Recorder::to_skip(Kind kind) const {
   const ResumeSkip& s = config_.skip;
   const std::uint64_t counts[kinds] = {s.receptions, s.injections, s.instantiations, s.poses,
@@ -27,14 +31,80 @@ template <class M, class Add, class Has> void Recorder::row(Kind kind, M&& m, Ad
   }
   const std::uint64_t nth = skipped_[kind]++;
   if (nth >= to_skip(kind)) {
-    replay_differs(std::string(noun(kind)) + " " + std::to_string(nth + 1) +
-                   ", which the database lacks,");
+    replay_lacks(kind, nth);
   }
   write([this, kind, nth, m = std::forward<M>(m), has, run = config_.run](ResultsDb& db) {
     if (!has(db, run, nth, m)) {
-      replay_differs(std::string(noun(kind)) + " " + std::to_string(nth + 1));
+      replay_differs(nth_row(kind, nth));
     }
   });
+}
+
+bool Recorder::keep_reception(proto::Reception& r) {
+  const std::uint64_t heard = receptions_heard_++;
+  if (config_.receptions_every == 0 || heard % config_.receptions_every != 0) {
+    return false; // thinned out: neither written nor counted among the rows to skip
+  }
+  if (config_.time_offset_s != 0.0) {
+    r.set_t_s(r.t_s() + config_.time_offset_s);
+  }
+  return true;
+}
+
+void Recorder::record_reception(proto::Reception&& m) {
+  if (!keep_reception(m)) {
+    return;
+  }
+  row(
+      reception, std::move(m),
+      [](ResultsDb& db, std::uint32_t run, const proto::Reception& r) { db.add_reception(run, r); },
+      [](ResultsDb& db, std::uint32_t run, std::uint64_t nth, const proto::Reception& r) {
+        return db.has_reception(run, nth, r);
+      });
+}
+
+void Recorder::record_receptions(proto::ReceptionBatch&& batch) {
+  // The kept ones moved to the front, in their order; the thinned ones dropped.
+  auto& rs = *batch.mutable_receptions();
+  int kept = 0;
+  for (int i = 0; i < rs.size(); ++i) {
+    if (keep_reception(rs[i])) {
+      rs.SwapElements(i, kept++);
+    }
+  }
+  rs.DeleteSubrange(kept, rs.size() - kept);
+  if (kept == 0) {
+    return;
+  }
+  // mode_ changes only at a generation report: a batch is written or replayed whole.
+  const auto run = config_.run;
+  if (mode_ == Mode::writing) {
+    write([batch = std::move(batch), run](ResultsDb& db) { db.add_receptions(run, batch); });
+    return;
+  }
+  // Replaying: the kept ones are the next rows to skip, each checked. Past the database's rows,
+  // those before are still checked (as one by one: a row that differs is named first), then the
+  // first one missing fails the run.
+  const std::uint64_t first = skipped_[reception];
+  const std::uint64_t held = to_skip(reception) - first; // skipped_ never passes to_skip
+  const bool lacks = static_cast<std::uint64_t>(kept) > held;
+  if (lacks) {
+    rs.DeleteSubrange(static_cast<int>(held), kept - static_cast<int>(held));
+  }
+  skipped_[reception] += static_cast<std::uint64_t>(rs.size());
+  if (!rs.empty()) {
+    write([this, first, batch = std::move(batch), run](ResultsDb& db) {
+      for (int i = 0; i < batch.receptions_size(); ++i) {
+        const std::uint64_t nth = first + static_cast<std::uint64_t>(i);
+        if (!db.has_reception(run, nth, batch.receptions(i))) {
+          replay_differs(nth_row(reception, nth));
+        }
+      }
+    });
+  }
+  if (lacks) {
+    replay_lacks(reception, first + held);
+  }
 }
 
 Recorder::Recorder(RecorderConfig config) : config_(std::move(config)) {
@@ -77,23 +147,10 @@ Recorder::Recorder(RecorderConfig config) : config_(std::move(config)) {
       config_.on_generation(*report);
     }
   });
-  on<proto::Reception>([this, offset](proto::Reception&& m, runtime::Context&) {
-    const std::uint64_t heard = receptions_heard_++;
-    if (config_.receptions_every == 0 || heard % config_.receptions_every != 0) {
-      return; // thinned out: neither written nor counted among the rows to skip
-    }
-    if (offset != 0.0) {
-      m.set_t_s(m.t_s() + offset);
-    }
-    row(
-        reception, std::move(m),
-        [](ResultsDb& db, std::uint32_t run, const proto::Reception& r) {
-          db.add_reception(run, r);
-        },
-        [](ResultsDb& db, std::uint32_t run, std::uint64_t nth, const proto::Reception& r) {
-          return db.has_reception(run, nth, r);
-        });
-  });
+  on<proto::ReceptionBatch>(
+      [this](proto::ReceptionBatch&& m, runtime::Context&) { record_receptions(std::move(m)); });
+  on<proto::Reception>(
+      [this](proto::Reception&& m, runtime::Context&) { record_reception(std::move(m)); });
   on<proto::Injection>([this, offset](proto::Injection&& m, runtime::Context&) {
     if (offset != 0.0) {
       m.set_t_s(m.t_s() + offset);
@@ -227,6 +284,10 @@ void Recorder::skipped_generation() {
   } else {
     replay_differs("the number of " + counts + " up to the last recorded generation");
   }
+}
+
+void Recorder::replay_lacks(Kind kind, std::uint64_t nth) const {
+  replay_differs(nth_row(kind, nth) + ", which the database lacks");
 }
 
 void Recorder::replay_differs(const std::string& what) const {

@@ -17,6 +17,7 @@
 // generation (a commit follows each), so the rows to skip are the database's row counts.
 #include <functional>
 #include <memory>
+#include <string>
 #include <utility>
 #include <vector>
 
@@ -76,13 +77,21 @@ private:
   // The kinds of row recorded between generations, each counted when skipped.
   enum Kind { reception, injection, instantiation, pose, contact, kinds };
   static const char* noun(Kind kind);
+  static std::string nth_row(Kind kind, std::uint64_t nth); // "reception 3": the third recorded
   std::uint64_t to_skip(Kind kind) const;
   // One row of `kind`: written (add(db, run, m)), or, replaying, checked (has(db, run, nth, m)).
   template <class M, class Add, class Has> void row(Kind kind, M&& m, Add add, Has has);
+  // Whether the next reception heard is recorded (receptions_every), counting it; if so, its
+  // time moved by time_offset_s.
+  bool keep_reception(proto::Reception& r);
+  void record_reception(proto::Reception&& m);
+  // The batch's receptions as record_reception would take them one by one, in one write.
+  void record_receptions(proto::ReceptionBatch&& batch);
   void skipped_generation();
   void begin_end(runtime::Context& ctx);
   void end_if_done(runtime::Context& ctx);
   [[noreturn]] void replay_differs(const std::string& what) const;
+  [[noreturn]] void replay_lacks(Kind kind, std::uint64_t nth) const; // the nth row to skip
 
   RecorderConfig config_;
   std::unique_ptr<DbWriter> writer_;

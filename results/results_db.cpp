@@ -608,6 +608,15 @@ void ResultsDb::add_reception(std::uint32_t run, const proto::Reception& r) {
   check(run_stmt(s), "cannot record a reception");
 }
 
+void ResultsDb::add_receptions(std::uint32_t run, const proto::ReceptionBatch& batch) {
+  begin();
+  auto* s = st_->reception.get();
+  for (const auto& r : batch.receptions()) {
+    bind_reception(s, run, r);
+    check(run_stmt(s), "cannot record a reception");
+  }
+}
+
 void ResultsDb::add_injection(std::uint32_t run, const proto::Injection& in) {
   begin();
   auto* s = st_->injection.get();

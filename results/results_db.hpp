@@ -117,6 +117,8 @@ public:
   // std::runtime_error if the generation is already recorded for this run and robot.
   void add_generation(std::uint32_t run, const proto::GenerationReport& report);
   void add_reception(std::uint32_t run, const proto::Reception& r);
+  // The batch's receptions, one row each in their order (add_reception of each, in a loop).
+  void add_receptions(std::uint32_t run, const proto::ReceptionBatch& batch);
   void add_injection(std::uint32_t run, const proto::Injection& i);
   void add_instantiation(std::uint32_t run, const proto::InstantiationRecord& r);
   // One row of poses: the block's planes deflated (results/pose_codec.hpp).

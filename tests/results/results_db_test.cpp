@@ -920,8 +920,8 @@ TEST_F(ResultsDbTest, AKilledRunsFolderIsReadWithoutChangingIt) {
 
 // --- the recorder resuming by replay ---
 
-using Write = std::variant<proto::GenerationReport, proto::Reception, proto::Injection,
-                           proto::EvolutionFinished>;
+using Write = std::variant<proto::GenerationReport, proto::Reception, proto::ReceptionBatch,
+                           proto::Injection, proto::EvolutionFinished>;
 
 // A run's writes as its recorder gets them: two robots, receptions and an injection between the
 // generations, and a reception after the last generation but before the robots finish.
@@ -939,13 +939,15 @@ std::vector<Write> two_robot_run() {
           proto::EvolutionFinished{}};
 }
 
-// Replays `writes` through a recorder into DIR's database (2 robots), skipping `skip`.
+// Replays `writes` through a recorder into DIR's database (2 robots), skipping `skip`, keeping
+// one reception in `every`, their times moved by `offset_s`.
 void record(const std::string& dir, const std::vector<Write>& writes, const ResumeSkip& skip,
-            bool background) {
+            bool background, std::uint32_t every = 1, double offset_s = 0.0) {
   auto db = std::make_shared<ResultsDb>(ResultsDb::open(dir));
   runtime::Runtime rt({.clock = runtime::ClockKind::virtual_time, .threads = background ? 2u : 1u});
   const auto recorder = rt.spawn("recorder", [&] {
-    return std::make_unique<Recorder>(RecorderConfig{db, 0, 2, {}, background, skip});
+    return std::make_unique<Recorder>(
+        RecorderConfig{db, 0, 2, {}, background, skip, offset_s, every});
   });
   for (const auto& w : writes) {
     std::visit([&](const auto& m) { rt.send(recorder, m); }, w);
@@ -959,11 +961,19 @@ void record(const std::string& dir, const std::vector<Write>& writes, const Resu
   rt.shutdown();
 }
 
-// What a run killed after its `generations`-th generation's commit left: every write up to it.
+// What a run killed after its `generations`-th generation's commit left: every write up to it
+// (one reception in `every`, counted over the run).
 ResumeSkip killed_after(const std::string& dir, const std::vector<Write>& writes,
-                        std::uint64_t generations) {
+                        std::uint64_t generations, std::uint32_t every = 1) {
   auto db = ResultsDb::open(dir);
   ResumeSkip skip;
+  std::uint64_t heard = 0;
+  const auto add_reception = [&](const proto::Reception& r) {
+    if (heard++ % every == 0) {
+      db.add_reception(0, r);
+      ++skip.receptions;
+    }
+  };
   for (const auto& w : writes) {
     if (skip.generations == generations) {
       break;
@@ -973,8 +983,11 @@ ResumeSkip killed_after(const std::string& dir, const std::vector<Write>& writes
       db.commit();
       ++skip.generations;
     } else if (const auto* r = std::get_if<proto::Reception>(&w)) {
-      db.add_reception(0, *r);
-      ++skip.receptions;
+      add_reception(*r);
+    } else if (const auto* b = std::get_if<proto::ReceptionBatch>(&w)) {
+      for (const auto& r : b->receptions()) {
+        add_reception(r);
+      }
     } else if (const auto* i = std::get_if<proto::Injection>(&w)) {
       db.add_injection(0, *i);
       ++skip.injections;
@@ -1036,6 +1049,117 @@ TEST_F(ResultsDbTest, ARecorderResumingFailsOnARowThatDiffers) {
     Reader rd((fs::path(d) / ResultsDb::kFileName).string());
     EXPECT_EQ(rd.count("generations"), 3);
     EXPECT_EQ(rd.count("receptions"), 2);
+  }
+}
+
+// --- the recorder taking a tick's receptions in one batch (the in-process world) ---
+
+proto::ReceptionBatch batch_of(std::initializer_list<proto::Reception> receptions) {
+  proto::ReceptionBatch b;
+  for (const auto& r : receptions) {
+    *b.add_receptions() = r;
+  }
+  return b;
+}
+
+// two_robot_run with a batch of receptions between the generations, of 2 or 3 each (so that one
+// kept in 3 falls in a batch's first, middle or last place).
+std::vector<Write> batched_run() {
+  return {report(0, 0),
+          batch_of({reception(1.0, 1, 0, 2, 0.5f), reception(1.5, 1, 0, 3, 0.25f)}),
+          report(1, 0),
+          batch_of({reception(2.0, 0, 1, 4, -0.5f), reception(2.25, 1, 0, 1, 0.0625f),
+                    reception(2.5, 0, 1, 7, -1.0f)}),
+          injection(0, 1),
+          report(0, 1),
+          batch_of({reception(3.0, 1, 0, 5, 0.75f), reception(3.5, 0, 1, 0, 0.375f)}),
+          report(1, 1),
+          batch_of({reception(4.0, 0, 1, 6, 0.125f), reception(4.5, 1, 0, 8, -0.125f),
+                    reception(4.75, 0, 1, 9, 1.0f)}),
+          proto::EvolutionFinished{},
+          proto::EvolutionFinished{}};
+}
+
+// The same writes with every batch sent as its receptions one by one.
+std::vector<Write> unbatched(const std::vector<Write>& writes) {
+  std::vector<Write> out;
+  for (const auto& w : writes) {
+    if (const auto* b = std::get_if<proto::ReceptionBatch>(&w)) {
+      out.insert(out.end(), b->receptions().begin(), b->receptions().end());
+    } else {
+      out.push_back(w);
+    }
+  }
+  return out;
+}
+
+// A batch is recorded as its receptions one by one: the same rows in the same order, the same
+// ones kept by receptions_every (counted over the run, across batches), the same time offset.
+TEST_F(ResultsDbTest, ARecorderRecordsABatchAsItsReceptionsOneByOne) {
+  const auto batched = batched_run();
+  const auto single = unbatched(batched);
+  for (const bool background : {false, true}) {
+    for (const std::uint32_t every : {1u, 3u, 0u}) {
+      const std::string what =
+          "one in " + std::to_string(every) + (background ? ", background writer" : "");
+      const std::string a = (dir_ / ("single" + what)).string();
+      const std::string b = (dir_ / ("batched" + what)).string();
+      record(a, single, {}, background, every, 100.5);
+      record(b, batched, {}, background, every, 100.5);
+      expect_same_tables(a, b, what);
+      Reader rd((fs::path(b) / ResultsDb::kFileName).string());
+      EXPECT_EQ(rd.count("receptions"), every == 1 ? 10 : every == 3 ? 4 : 0) << what;
+      EXPECT_EQ(rd.count("receptions WHERE t = 102.75 AND gene_index = 1"), every != 0) << what;
+    }
+  }
+}
+
+// Resumed by replay, a run recording batches ends with the uninterrupted run's rows, killed
+// after any generation, one reception in 1 or in 3 kept (the count goes on across the skipped
+// batches into the written ones).
+TEST_F(ResultsDbTest, ARecorderResumingBatchesEndsWithTheUninterruptedRows) {
+  const auto writes = batched_run();
+  for (const std::uint32_t every : {1u, 3u}) {
+    const std::string whole = (dir_ / ("whole" + std::to_string(every))).string();
+    record(whole, writes, {}, false, every);
+    for (const bool background : {false, true}) {
+      for (std::uint64_t g = 1; g <= 4; ++g) {
+        const std::string what = "one in " + std::to_string(every) + ", killed after generation " +
+                                 std::to_string(g) + (background ? ", background writer" : "");
+        const std::string d = (dir_ / what).string();
+        ResumeSkip skip = killed_after(d, writes, g, every);
+        skip.all_generations = g == 4;
+        record(d, writes, skip, background, every);
+        expect_same_tables(whole, d, what);
+      }
+    }
+  }
+}
+
+// A database whose receptions end in the middle of a batch the replay computes before the last
+// recorded generation: the batch's receptions it holds are checked (one that differs is named),
+// the first one it lacks fails the run, and nothing is written.
+TEST_F(ResultsDbTest, ARecorderResumingChecksABatchUpToTheRowsItsDatabaseHolds) {
+  const auto writes = batched_run();
+  auto shorter = writes; // the second batch without its last reception
+  std::get<proto::ReceptionBatch>(shorter[3]).mutable_receptions()->RemoveLast();
+  for (const bool background : {false, true}) {
+    const std::string d = (dir_ / ("lacks" + std::to_string(background))).string();
+    const ResumeSkip skip = killed_after(d, shorter, 3);
+    ASSERT_EQ(skip.receptions, 4u);
+    EXPECT_THAT([&] { record(d, writes, skip, background); },
+                ThrowsMessage<std::runtime_error>(HasSubstr(
+                    "resume: reception 5, which the database lacks, computed again, differs")));
+    if (!background) { // in the background the missing row fails the run before the check does
+      auto changed = writes;
+      std::get<proto::ReceptionBatch>(changed[3]).mutable_receptions(1)->set_value(0.125f);
+      EXPECT_THAT([&] { record(d, changed, skip, background); },
+                  ThrowsMessage<std::runtime_error>(
+                      HasSubstr("resume: reception 4, computed again, differs from what")));
+    }
+    Reader rd((fs::path(d) / ResultsDb::kFileName).string());
+    EXPECT_EQ(rd.count("generations"), 3);
+    EXPECT_EQ(rd.count("receptions"), 4);
   }
 }
 
