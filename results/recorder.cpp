@@ -111,6 +111,8 @@ Recorder::Recorder(RecorderConfig config) : config_(std::move(config)) {
   if (config_.db && config_.write_in_background) {
     writer_ = std::make_unique<DbWriter>(config_.db);
   }
+  // The indexes are made once, at the end (end_if_done), not kept up at every row.
+  write([](ResultsDb& db) { db.defer_indexes(); });
   const ResumeSkip& skip = config_.skip;
   if (skip.generations > 0) {
     mode_ = Mode::skipping;
@@ -253,7 +255,12 @@ void Recorder::end_if_done(runtime::Context& ctx) {
   if (mode_ == Mode::skipping || (mode_ == Mode::skipping_trailing && !all_skipped)) {
     replay_differs("the run's end");
   }
-  write([](ResultsDb& db) { db.commit(); }, /*commits=*/true);
+  write(
+      [](ResultsDb& db) {
+        db.create_indexes(); // in the last commit: a finished run's database has them
+        db.commit();
+      },
+      /*commits=*/true);
   if (writer_) {
     writer_->flush(); // the run is over only once its rows are in the file
   }

@@ -3,6 +3,9 @@
 // It commits once per generation reported, so a killed run leaves a valid database holding every
 // generation it had written (and the receptions, injections, instantiations and world record up
 // to it). With write_in_background the writes go through a DbWriter, on a thread of its own.
+// While it writes, the database's secondary indexes are left out (ResultsDb::defer_indexes) and
+// made in its last commit: a killed (or failed) run's database holds the same rows without them,
+// and the run resumed makes them at its end.
 //
 // The end of a run: once every robot has finished (EvolutionFinished), the recorder asks each
 // robot's GA to end its open instantiation (EndInstantiation: its robot drove its last genome

@@ -54,7 +54,6 @@ CREATE TABLE IF NOT EXISTS receptions (
   gene_index INTEGER NOT NULL,
   value      REAL    NOT NULL
 );
-CREATE INDEX IF NOT EXISTS receptions_by_receiver ON receptions (run, receiver, t);
 CREATE TABLE IF NOT EXISTS injections (
   run              INTEGER NOT NULL,
   t                REAL    NOT NULL,
@@ -67,7 +66,6 @@ CREATE TABLE IF NOT EXISTS injections (
   gene_senders     TEXT    NOT NULL DEFAULT '',
   gene_heard_t     TEXT    NOT NULL DEFAULT ''
 );
-CREATE INDEX IF NOT EXISTS injections_by_robot ON injections (run, robot, generation);
 CREATE TABLE IF NOT EXISTS instantiations (
   run                 INTEGER NOT NULL,
   robot               INTEGER NOT NULL,
@@ -89,7 +87,6 @@ CREATE TABLE IF NOT EXISTS instantiations (
   grounded_from       REAL,
   grounded_to         REAL
 );
-CREATE INDEX IF NOT EXISTS instantiations_by_robot ON instantiations (run, robot, generation);
 CREATE TABLE IF NOT EXISTS poses (
   run        INTEGER NOT NULL,
   robot      INTEGER NOT NULL,
@@ -121,6 +118,18 @@ CREATE TABLE IF NOT EXISTS runs (
   status     TEXT    NOT NULL CHECK (status IN ('pending', 'running', 'done'))
 );
 )sql";
+
+// The indexes beside the tables' primary keys: for researchers' queries, never for the writes or
+// a resume's checks (by rowid), so a recorder may leave them out while it writes
+// (ResultsDb::defer_indexes).
+struct Index {
+  const char* name;
+  const char* on; // table (columns)
+};
+constexpr Index kIndexes[] = {
+    {"receptions_by_receiver", "receptions (run, receiver, t)"},
+    {"injections_by_robot", "injections (run, robot, generation)"},
+    {"instantiations_by_robot", "instantiations (run, robot, generation)"}};
 
 // Tables keyed by run, in the order delete_run empties them.
 constexpr const char* kRunTables[] = {"generations",    "evaluations", "receptions", "injections",
@@ -303,8 +312,27 @@ void ResultsDb::create_schema() {
   exec("BEGIN IMMEDIATE");
   exec(kSchema);
   exec(lineage_rows::kSchema);
+  exec_create_indexes();
   exec(("PRAGMA user_version=" + std::to_string(kSchemaVersion)).c_str());
   exec("COMMIT");
+}
+
+void ResultsDb::exec_create_indexes() {
+  for (const auto& index : kIndexes) {
+    exec((std::string("CREATE INDEX IF NOT EXISTS ") + index.name + " ON " + index.on).c_str());
+  }
+}
+
+void ResultsDb::defer_indexes() {
+  begin();
+  for (const auto& index : kIndexes) {
+    exec((std::string("DROP INDEX IF EXISTS ") + index.name).c_str());
+  }
+}
+
+void ResultsDb::create_indexes() {
+  begin();
+  exec_create_indexes();
 }
 
 void ResultsDb::prepare_statements() {

@@ -128,6 +128,15 @@ public:
   // Closes the pending transaction (if any): its rows survive whatever happens to the process.
   void commit();
 
+  // The indexes beside the primary keys (receptions_by_receiver, injections_by_robot,
+  // instantiations_by_robot), which open() makes, dropped in the pending transaction until
+  // create_indexes() makes them again there: a run's writes then skip keeping them (most of
+  // SQLite's work in a swarm, whose receptions land all over receptions_by_receiver at every
+  // commit), and the index is built once, sorted, at the end. Rows and answers are the same;
+  // a query meanwhile scans instead.
+  void defer_indexes();
+  void create_indexes();
+
   // For resume: robot -> last generation recorded for that run (pending rows included).
   std::map<std::uint32_t, std::uint32_t> last_generations(std::uint32_t run) const;
   // Deletes every row of that run from the swarm tables (not runs), in the pending transaction.
@@ -221,6 +230,7 @@ private:
   // The steps of open(), in order.
   void use_wal_journal(); // also what proves the file is a database
   void create_schema();   // refuses a newer schema; creates what is missing
+  void exec_create_indexes();
   void prepare_statements();
   void close() noexcept;
   void attach(const std::string& source); // as "part"; commits what is pending first

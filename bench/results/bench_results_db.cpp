@@ -1,6 +1,8 @@
 // Rows per second into the results database: receptions (a swarm's busiest table) in
-// transactions of 1000 rows and of 100000, and whole generation reports, one commit each, as the
-// recorder writes them. (Was a timed unit test; timing belongs here.)
+// transactions of 1000 rows and of 100000, whole generation reports, one commit each, as the
+// recorder writes them, and a 128-robot swarm's pattern of both, with the secondary indexes kept
+// up or deferred to the end (ResultsDb::defer_indexes). (Was a timed unit test; timing belongs
+// here.)
 #include <benchmark/benchmark.h>
 
 #include <unistd.h>
@@ -77,5 +79,64 @@ void BM_GenerationReports(benchmark::State& state) {
   state.SetItemsProcessed(generation);
 }
 BENCHMARK(BM_GenerationReports)->Unit(benchmark::kMicrosecond);
+
+// A 128-robot swarm's writes (adea swarm --robots 128 --set world.arena_diameter_mm=2400: about
+// 400 receptions between two generation reports, heard by every robot, one commit each report),
+// 1280 generation reports a pass; arg 1: the indexes deferred to the end of the pass, made
+// there as the recorder makes them.
+void BM_SwarmGenerations(benchmark::State& state) {
+  constexpr std::uint32_t kRobots = 128, kReports = 1280, kReceptionsPerReport = 400;
+  const bool deferred = state.range(0) != 0;
+  std::int64_t rows = 0;
+  adea::proto::GenerationReport g;
+  for (int m = 0; m < 10; ++m) {
+    auto* o = g.add_outcomes();
+    o->set_index(static_cast<std::uint32_t>(m));
+    o->set_utility(0.1f * static_cast<float>(m));
+    o->set_steps_run(1500);
+    auto* genome = g.add_genomes();
+    for (int i = 0; i < 10; ++i) {
+      genome->add_genes(0.01f * static_cast<float>(i * m));
+    }
+  }
+  *g.mutable_best_genome() = g.genomes(9);
+  for (auto _ : state) {
+    state.PauseTiming();
+    std::optional<TempDb> temp;
+    temp.emplace("swarm" + std::to_string(state.range(0)));
+    TempDb& t = *temp;
+    state.ResumeTiming();
+    if (deferred) {
+      t.db->defer_indexes();
+    }
+    adea::proto::ReceptionBatch batch;
+    for (std::uint32_t k = 0; k < kReceptionsPerReport; ++k) {
+      batch.add_receptions()->set_sender(k % kRobots);
+    }
+    for (std::uint32_t report = 0; report < kReports; ++report) {
+      for (std::uint32_t k = 0; k < kReceptionsPerReport; ++k, ++rows) {
+        auto& r = *batch.mutable_receptions(static_cast<int>(k));
+        r.set_t_s(0.031 * static_cast<double>(rows));
+        r.set_receiver(static_cast<std::uint32_t>((rows * 37) % kRobots));
+        r.set_gene_index(static_cast<std::uint32_t>(rows % 10));
+        r.set_value(0.001f * static_cast<float>(rows % 1000));
+      }
+      t.db->add_receptions(0, batch);
+      g.set_robot(report % kRobots);
+      g.set_generation(report / kRobots);
+      t.db->add_generation(0, g);
+      t.db->commit();
+    }
+    if (deferred) {
+      t.db->create_indexes();
+    }
+    t.db->commit();
+    state.PauseTiming(); // removing the files is no write
+    temp.reset();
+    state.ResumeTiming();
+  }
+  state.SetItemsProcessed(rows);
+}
+BENCHMARK(BM_SwarmGenerations)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->Iterations(3);
 
 } // namespace

@@ -1163,6 +1163,33 @@ TEST_F(ResultsDbTest, ARecorderResumingChecksABatchUpToTheRowsItsDatabaseHolds) 
   }
 }
 
+// The recorder leaves the secondary indexes out while it writes and makes them in its last
+// commit: a run killed meanwhile leaves its committed rows without them, a finished one has them.
+TEST_F(ResultsDbTest, ARecorderMakesTheIndexesInItsLastCommit) {
+  const std::string indexes = "sqlite_master WHERE type = 'index' AND name IN "
+                              "('receptions_by_receiver', 'injections_by_robot', "
+                              "'instantiations_by_robot')";
+  auto db = std::make_shared<ResultsDb>(ResultsDb::open(dir()));
+  EXPECT_EQ(Reader(file()).count(indexes), 3) << "open() makes them";
+  runtime::Runtime rt({.clock = runtime::ClockKind::virtual_time, .threads = 1});
+  const auto recorder = rt.spawn("recorder", [db] {
+    return std::make_unique<Recorder>(RecorderConfig{db, 0, 1, {}});
+  });
+  rt.send(recorder, batch_of({reception(1.0, 1, 0, 2, 0.5f)}));
+  rt.send(recorder, report(0, 0));
+  rt.run_until_quiescent();
+  {
+    Reader rd(file());
+    EXPECT_EQ(rd.count("generations"), 1);
+    EXPECT_EQ(rd.count("receptions"), 1);
+    EXPECT_EQ(rd.count(indexes), 0) << "committed with the generation: a killed run's state";
+  }
+  rt.send(recorder, proto::EvolutionFinished{});
+  rt.run_until_quiescent();
+  rt.shutdown();
+  EXPECT_EQ(Reader(file()).count(indexes), 3);
+}
+
 // --- adea-robot's resume: its GA goes on from the last recorded generation ---
 
 // The GA takes back the last recorded generation (members, utilities) and the genome recorded
