@@ -284,6 +284,10 @@ void ResultsDb::use_wal_journal() {
     throw std::runtime_error("results database " + path_ + ": WAL journal refused (mode " +
                              (mode ? mode : "?") + ")");
   }
+  // NORMAL: in WAL mode only checkpoints sync, and a commit survives a killed process, which is
+  // what resume needs. OFF would save those few syncs (70 fdatasync calls in a 128-robot run) but
+  // could leave a corrupt file after an operating-system crash; FULL would sync every commit (one a
+  // generation report) for a power cut a rerun recovers from anyway.
   exec("PRAGMA synchronous=NORMAL");
 }
 

@@ -21,7 +21,9 @@
 //                                                            PK (run, robot, generation, member)
 //   receptions(run, t, sender, receiver, gene_index, value)  index (run, receiver, t); by sender
 //                                                            is a scan (an index costs ~1/3 more
-//                                                            per insert, the busiest table)
+//                                                            per insert, the busiest table); the
+//                                                            indexes are made at a recorder's
+//                                                            end (defer_indexes)
 //   injections(run, t, robot, generation, genome, replaced_utility, replaced_member, genes_heard,
 //              gene_senders, gene_heard_t)                   index (run, robot, generation)
 //        gene_senders, gene_heard_t: per gene, comma-separated, the robot the uploaded gene was
