@@ -21,7 +21,9 @@
 //                                                            PK (run, robot, generation, member)
 //   receptions(run, t, sender, receiver, gene_index, value)  index (run, receiver, t); by sender
 //                                                            is a scan (an index costs ~1/3 more
-//                                                            per insert, the busiest table)
+//                                                            per insert, the busiest table); the
+//                                                            indexes are made at a recorder's
+//                                                            end (defer_indexes)
 //   injections(run, t, robot, generation, genome, replaced_utility, replaced_member, genes_heard,
 //              gene_senders, gene_heard_t)                   index (run, robot, generation)
 //        gene_senders, gene_heard_t: per gene, comma-separated, the robot the uploaded gene was
@@ -117,6 +119,8 @@ public:
   // std::runtime_error if the generation is already recorded for this run and robot.
   void add_generation(std::uint32_t run, const proto::GenerationReport& report);
   void add_reception(std::uint32_t run, const proto::Reception& r);
+  // The batch's receptions, one row each in their order (add_reception of each, in a loop).
+  void add_receptions(std::uint32_t run, const proto::ReceptionBatch& batch);
   void add_injection(std::uint32_t run, const proto::Injection& i);
   void add_instantiation(std::uint32_t run, const proto::InstantiationRecord& r);
   // One row of poses: the block's planes deflated (results/pose_codec.hpp).
@@ -125,6 +129,15 @@ public:
 
   // Closes the pending transaction (if any): its rows survive whatever happens to the process.
   void commit();
+
+  // The indexes beside the primary keys (receptions_by_receiver, injections_by_robot,
+  // instantiations_by_robot), which open() makes, dropped in the pending transaction until
+  // create_indexes() makes them again there: a run's writes then skip keeping them (most of
+  // SQLite's work in a swarm, whose receptions land all over receptions_by_receiver at every
+  // commit), and the index is built once, sorted, at the end. Rows and answers are the same;
+  // a query meanwhile scans instead.
+  void defer_indexes();
+  void create_indexes();
 
   // For resume: robot -> last generation recorded for that run (pending rows included).
   std::map<std::uint32_t, std::uint32_t> last_generations(std::uint32_t run) const;
@@ -219,6 +232,7 @@ private:
   // The steps of open(), in order.
   void use_wal_journal(); // also what proves the file is a database
   void create_schema();   // refuses a newer schema; creates what is missing
+  void exec_create_indexes();
   void prepare_statements();
   void close() noexcept;
   void attach(const std::string& source); // as "part"; commits what is pending first
