@@ -159,7 +159,8 @@ SwarmSummary run_swarm(const SwarmOptions& o) {
   const runtime::ActorRef recorder = spawn_recorder(rt, o, config, db, skip, summary);
   // Under the virtual clock the world drives every robot's SPI exchange and IR poll inside its
   // own tick (one event per tick); under the real clock each driver keeps its timer.
-  const Ports ports = make_ports(o.robots, o.clock == runtime::ClockKind::virtual_time);
+  const Ports ports =
+      make_ports(o.robots, o.clock == runtime::ClockKind::virtual_time && !o.drivers_on_timers);
   WorldActor* world_actor = nullptr;
   // Recording nothing (no out_dir): no world record to keep either.
   WorldActorConfig wc{setup.world, o.robots, o.seed, ports, db ? config.world().poses_every() : 0,

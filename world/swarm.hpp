@@ -31,6 +31,10 @@ struct SwarmOptions {
   std::uint32_t run = 0; // the `run` key of every row
   std::function<void(const proto::GenerationReport&)> on_generation;
   TickObserver on_tick; // the world's onlooker (world_tick.hpp); empty: none
+  // Under the virtual clock the world runs every robot's SPI exchange and IR poll inside its own
+  // tick, one event for all (hal::VirtualPort's world_drives). True: each driver keeps its own
+  // timers there too, as under the real clock and on a robot: slower, the same rows (tested).
+  bool drivers_on_timers = false;
 };
 
 // The last generation's utilities over the robots that reported it: the swarm's fitness.

@@ -266,6 +266,31 @@ TEST(Swarm, SameDatabaseAtOneAndTwoThreads) {
   fs::remove_all(d2);
 }
 
+// The world running every robot's SPI exchange and IR poll inside its tick (the virtual clock's
+// default) gives the rows the robots' own timers give (as under the real clock, and on a robot):
+// the same frames, commands, genes on the air and receptions, at the same instants.
+TEST(Swarm, WorldDrivenRobotsWriteTheRowsTheirOwnTimersWrite) {
+  const auto driven = temp_dir("world_driven");
+  const auto timed = temp_dir("own_timers");
+  auto o = options(6, 5, driven);
+  o.config.mutable_sim()->set_evaluation_steps(500);
+  o.threads = 1;
+  run_swarm(o);
+  o.drivers_on_timers = true;
+  o.out_dir = timed.string();
+  run_swarm(o);
+  expect_same_tables(driven, timed);
+  {
+    SqliteRows a(db_file(driven));
+    EXPECT_GT(a.count("receptions"), 0);
+    EXPECT_GT(a.count("injections"), 0);
+    EXPECT_GT(a.count("instantiations WHERE world_contacts IS NOT NULL"), 0);
+    EXPECT_GT(a.count("poses"), 0);
+  }
+  fs::remove_all(driven);
+  fs::remove_all(timed);
+}
+
 // ga.grounding, as proto/adea/config.proto and the README say: at the end of each instantiation
 // the member of the next generation that holds the instantiated genome (its elite copy) is
 // ranked by (1 - w) x its embedded utility + w x the world fitness measured while it drove; that
