@@ -29,5 +29,7 @@ set_source_files_properties(batch_evaluation.cpp world_sensing.cpp PROPERTIES CO
 # any file that rotates is exposed.
 target_compile_options(adea_sim PRIVATE -fno-tree-slp-vectorize)
 # The loop vectoriser does the same to a loop of rotations (the world's sensing places a body's
-# eight sensors in one), so the world's physics, whose loops are short, is built without it.
-set_source_files_properties(world_physics.cpp PROPERTIES COMPILE_OPTIONS "-fno-tree-loop-vectorize")
+# eight sensors in one), so the world's physics, whose loops are short, is built without it
+# (Clang's name for the same switch is -fno-vectorize).
+set_source_files_properties(world_physics.cpp PROPERTIES COMPILE_OPTIONS
+                            "$<IF:$<CXX_COMPILER_ID:GNU>,-fno-tree-loop-vectorize,-fno-vectorize>")
