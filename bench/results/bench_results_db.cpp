@@ -55,8 +55,8 @@ void BM_Receptions(benchmark::State& state) {
 }
 BENCHMARK(BM_Receptions)->Arg(1000)->Arg(100000)->Unit(benchmark::kMillisecond);
 
-void BM_GenerationReports(benchmark::State& state) {
-  TempDb t("generations");
+// A generation report of 10 evaluated members, each with a genome of 10 genes, for robot 0.
+adea::proto::GenerationReport generation_report() {
   adea::proto::GenerationReport g;
   g.set_robot(0);
   for (int m = 0; m < 10; ++m) {
@@ -70,6 +70,12 @@ void BM_GenerationReports(benchmark::State& state) {
     }
   }
   *g.mutable_best_genome() = g.genomes(9);
+  return g;
+}
+
+void BM_GenerationReports(benchmark::State& state) {
+  TempDb t("generations");
+  adea::proto::GenerationReport g = generation_report();
   std::uint32_t generation = 0;
   for (auto _ : state) {
     g.set_generation(generation++);
@@ -88,18 +94,7 @@ void BM_SwarmGenerations(benchmark::State& state) {
   constexpr std::uint32_t kRobots = 128, kReports = 1280, kReceptionsPerReport = 400;
   const bool deferred = state.range(0) != 0;
   std::int64_t rows = 0;
-  adea::proto::GenerationReport g;
-  for (int m = 0; m < 10; ++m) {
-    auto* o = g.add_outcomes();
-    o->set_index(static_cast<std::uint32_t>(m));
-    o->set_utility(0.1f * static_cast<float>(m));
-    o->set_steps_run(1500);
-    auto* genome = g.add_genomes();
-    for (int i = 0; i < 10; ++i) {
-      genome->add_genes(0.01f * static_cast<float>(i * m));
-    }
-  }
-  *g.mutable_best_genome() = g.genomes(9);
+  adea::proto::GenerationReport g = generation_report();
   for (auto _ : state) {
     state.PauseTiming();
     std::optional<TempDb> temp;

@@ -56,6 +56,12 @@ struct Split {
   int status;
   std::string out, err;
 };
+// The whole of a file ("" if it cannot be read).
+std::string file_text(const std::string& path) {
+  std::ifstream in(path);
+  return {std::istreambuf_iterator<char>(in), {}};
+}
+
 Split run_split(const std::string& args) {
   const std::string err_file = testing::TempDir() + "adea_stderr.txt";
   FILE* pipe = popen((std::string(ADEA_BIN_DIR) + "/adea " + args + " 2>" + err_file).c_str(), "r");
@@ -65,9 +71,7 @@ Split run_split(const std::string& args) {
     out += buf.data();
   }
   const int status = pipe != nullptr ? pclose(pipe) : -1;
-  std::ifstream in(err_file);
-  return {status != -1 && WIFEXITED(status) ? WEXITSTATUS(status) : -1, out,
-          std::string(std::istreambuf_iterator<char>(in), {})};
+  return {status != -1 && WIFEXITED(status) ? WEXITSTATUS(status) : -1, out, file_text(err_file)};
 }
 
 bool has(const std::string& text, const std::string& part) {
@@ -91,8 +95,7 @@ TEST(Cli, BenchJsonHasTheContractFields) {
   const std::string path = testing::TempDir() + "adea_bench.json";
   const auto r = run("bench --seconds 5 --set sim.evaluation_steps=200 --json " + path);
   ASSERT_EQ(r.status, 0) << r.out;
-  std::ifstream in(path);
-  const std::string json((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const std::string json = file_text(path);
   for (const char* field : {"\"results\"", "\"name\"", "\"threads\"", "\"evaluations_per_hour\"",
                             "\"robot_steps_per_s\"", "\"robot_ticks_per_s\"", "\"speedup\"",
                             "\"runtime_overhead\"", "\"peak_rss_mb\""}) {
@@ -166,8 +169,7 @@ TEST(Cli, BenchRunsOnlyTheCasesNamed) {
   const std::string path = testing::TempDir() + "adea_bench_world128.json";
   const auto r = run("bench --seconds 5 --cases world128 --json " + path);
   ASSERT_EQ(r.status, 0) << r.out;
-  std::ifstream in(path);
-  const std::string json((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const std::string json = file_text(path);
   adea::proto::BenchReport report;
   ASSERT_TRUE(google::protobuf::util::JsonStringToMessage(json, &report).ok()) << json;
   const unsigned all = report.hardware_threads();

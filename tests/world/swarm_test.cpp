@@ -245,17 +245,25 @@ TEST(Swarm, InjectionReplacesTheWorstOnlyWhenGenesArrived) {
   fs::remove_all(dir);
 }
 
+// Runs `o` into the fresh folder `first`, then with `change` applied into `second`, and expects
+// the same tables in both.
+void expect_same_tables_after(SwarmOptions o, const fs::path& first, const fs::path& second,
+                              const std::function<void(SwarmOptions&)>& change) {
+  o.out_dir = first.string();
+  run_swarm(o);
+  change(o);
+  o.out_dir = second.string();
+  run_swarm(o);
+  expect_same_tables(first, second);
+}
+
 TEST(Swarm, SameDatabaseAtOneAndTwoThreads) {
   const auto d1 = temp_dir("threads1");
   const auto d2 = temp_dir("threads2");
   auto o = options(4, 6, d1);
   o.config.mutable_sim()->set_evaluation_steps(500);
   o.threads = 1;
-  run_swarm(o);
-  o.threads = 2;
-  o.out_dir = d2.string();
-  run_swarm(o);
-  expect_same_tables(d1, d2);
+  expect_same_tables_after(o, d1, d2, [](SwarmOptions& two) { two.threads = 2; });
   { // the world record and the robots' measurements are among the tables compared
     SqliteRows a(db_file(d1));
     EXPECT_GT(a.count("instantiations WHERE world_contacts IS NOT NULL"), 0);
@@ -275,11 +283,8 @@ TEST(Swarm, WorldDrivenRobotsWriteTheRowsTheirOwnTimersWrite) {
   auto o = options(6, 5, driven);
   o.config.mutable_sim()->set_evaluation_steps(500);
   o.threads = 1;
-  run_swarm(o);
-  o.drivers_on_timers = true;
-  o.out_dir = timed.string();
-  run_swarm(o);
-  expect_same_tables(driven, timed);
+  expect_same_tables_after(o, driven, timed,
+                           [](SwarmOptions& timers) { timers.drivers_on_timers = true; });
   {
     SqliteRows a(db_file(driven));
     EXPECT_GT(a.count("receptions"), 0);
