@@ -22,6 +22,7 @@
 
 #include "adea/wire.pb.h"
 #include "fuzz/check.hpp"
+#include "hal/frame.hpp"
 #include "hal/virtual_port.hpp"
 #include "hal/wire_codec.hpp"
 
@@ -103,9 +104,10 @@ void drive_port(const std::vector<std::string>& messages) {
     adea::proto::RobotToWorld m;
     m.ParseFromString(bytes);
     if (m.has_motor()) {
+      // The port keeps the command's speeds, as plain numbers (fields it does not know are
+      // nothing to a motor).
       port.exchange(m.motor());
-      const auto command = port.command();
-      require(command.SerializeAsString() == m.motor().SerializeAsString(),
+      require(port.speeds() == adea::hal::speeds_of(m.motor()),
               "the port holds the last motor command");
     } else if (m.has_ir_send()) {
       port.transmit(now_s, m.ir_send());
