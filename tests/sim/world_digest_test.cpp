@@ -2,9 +2,9 @@
 // digest of every pose, contact, reading, neighbour list and IR delivery, tick by tick. The
 // digests were taken from the straightforward implementation (one grid query per sensor, a
 // vector per grid cell) before the world was made fast, and taken again once when its Gaussian
-// noise went to pairs from Marsaglia's polar method (Rng::normal_pair, issue 18); any change to a result bit, to the order
-// of random draws or to the order of contacts changes them. If a change of results is intended,
-// take the new digests from the failure messages and say so in the commit.
+// noise went to pairs from Marsaglia's polar method (Rng::normal_pair, issue 18); any change to a
+// result bit, to the order of random draws or to the order of contacts changes them. If a change of
+// results is intended, take the new digests from the failure messages and say so in the commit.
 #include <algorithm>
 #include <cstdint>
 #include <cstring>
@@ -92,7 +92,8 @@ RunDigest run_digest(const Scenario& s) {
       d.value(raw);
       r.readings_seen += std::count_if(raw.begin(), raw.end(), [](auto v) { return v != 0; });
       world.neighbours(i, params.ir_range_mm, near);
-      d.value(near.size());
+      // As 8 bytes on any target: armel's size_t has 4.
+      d.value(static_cast<std::uint64_t>(near.size()));
       d.bytes(near.data(), near.size() * sizeof near[0]);
     }
     const double now = static_cast<double>(t + 1) * params.tick_s;
