@@ -23,16 +23,16 @@ figures: build
 test: build
 	ctest --preset default
 
-# ASan + UBSan build of all tests, in build-asan/. Twelve tests are left out there (see
-# the asan test preset): an actor's failure is rethrown on its fiber, and ASan cannot follow the
-# stack switches of Debian's Boost.Context 1.74, which has no sanitizer annotations, so it aborts
-# with a stack-buffer-overflow inside its own __asan_handle_no_return, or finds poison the
-# unwinding left on the fiber's stack (stack-buffer-underflow in the next frames). Which of these
-# tests trips over it depends on frame layout. They run in `make test`, and the seven runtime
-# ones in `make tsan` too (the others: ResultsDbTest's recorders whose database write fails or
-# whose resume computes another row, the swarm resume that computes other rows, adea-robot
-# failing on a full disk, in RobotProcesses, and the SPI driver failing on a Pi-puck's bad
-# packets, in PipuckDriver).
+# ASan + UBSan build of all tests, in build-asan/. Thirteen tests are left out there (see the asan
+# test preset): an actor's failure is rethrown on its fiber, and ASan cannot follow the stack
+# switches of Debian's Boost.Context 1.74, which has no sanitizer annotations, so it aborts with a
+# stack-buffer-overflow inside its own __asan_handle_no_return, or finds poison the unwinding left
+# on the fiber's stack (stack-buffer-underflow in the next frames). Which of these tests trips over
+# it depends on frame layout. They run in `make test`, and the seven runtime ones in `make tsan` too
+# (the others: ResultsDbTest's recorders whose database write fails or whose resume computes another
+# row or checks a batch against rows it lacks, the swarm resume that computes other rows, adea-robot
+# failing on a full disk, in RobotProcesses, and the SPI driver failing on a Pi-puck's bad packets,
+# in PipuckDriver).
 asan: deps
 	cmake --preset asan
 	cmake --build --preset asan
