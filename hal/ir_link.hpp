@@ -24,7 +24,7 @@ struct WorldIrPoll {
   std::function<void(std::chrono::nanoseconds now, std::vector<TimedPacket>& out)> transmitted;
   // Takes the packets heard by `now` (in arrival order) and appends the records of those it kept.
   std::function<void(std::chrono::nanoseconds now, const std::vector<proto::GenePacket>& heard,
-                     std::vector<proto::Reception>& kept)>
+                     proto::ReceptionBatch& kept)>
       heard;
 };
 

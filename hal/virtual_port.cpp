@@ -74,8 +74,7 @@ void VirtualPort::deliver(const proto::GenePacket& packet) {
   inbox_.push_back(packet);
 }
 
-void VirtualPort::run_receptions(std::chrono::nanoseconds now,
-                                 std::vector<proto::Reception>& kept) {
+void VirtualPort::run_receptions(std::chrono::nanoseconds now, proto::ReceptionBatch& kept) {
   if (!ir_poll_.heard || inbox_.empty()) {
     return;
   }

@@ -46,7 +46,7 @@ public:
   void deliver(const proto::GenePacket& packet);
   // Hands what deliver() queued to the attached transceiver, which appends the receptions it
   // kept to `kept`; without one, it stays for take_received().
-  void run_receptions(std::chrono::nanoseconds now, std::vector<proto::Reception>& kept);
+  void run_receptions(std::chrono::nanoseconds now, proto::ReceptionBatch& kept);
 
 private:
   // The mutex, except on a world-driven port (one thread).

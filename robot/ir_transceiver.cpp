@@ -106,9 +106,7 @@ void IrTransceiver::started(runtime::Context& ctx) {
     pending_.clear();
   };
   poll.heard = [this](runtime::Time now, const std::vector<proto::GenePacket>& heard,
-                      std::vector<proto::Reception>& kept) {
-    hear(runtime::to_seconds(now), heard, kept);
-  };
+                      proto::ReceptionBatch& kept) { hear(runtime::to_seconds(now), heard, kept); };
   world_polled_ = config_.link->poll_at_world_ticks(std::move(poll));
   if (!world_polled_) {
     ctx.every(config_.receive_poll, [this](runtime::Context& c) { receive(c); });
@@ -143,20 +141,15 @@ void IrTransceiver::schedule_until(runtime::Time t, bool inclusive) {
 void IrTransceiver::receive(runtime::Context& ctx) {
   received_.clear();
   config_.link->receive(received_); // drained even when unheard, so that nothing piles up
-  kept_.clear();
-  hear(runtime::to_seconds(ctx.now()), received_, kept_);
-  if (kept_.empty()) {
-    return;
+  proto::ReceptionBatch kept;       // one message for the poll's receptions
+  hear(runtime::to_seconds(ctx.now()), received_, kept);
+  if (kept.receptions_size() > 0) {
+    ctx.send(config_.recorder, std::move(kept));
   }
-  proto::ReceptionBatch batch; // one message for the poll's receptions
-  for (auto& r : kept_) {
-    *batch.add_receptions() = std::move(r);
-  }
-  ctx.send(config_.recorder, std::move(batch));
 }
 
 void IrTransceiver::hear(double now_s, const std::vector<proto::GenePacket>& heard,
-                         std::vector<proto::Reception>& kept) {
+                         proto::ReceptionBatch& kept) {
   if (!instantiated_) {
     return; // before the first instantiation nothing is collected
   }
@@ -168,7 +161,7 @@ void IrTransceiver::hear(double now_s, const std::vector<proto::GenePacket>& hea
     }
     collected_.hear(p.index(), p.value(), p.sender(), now_s);
     if (config_.recorder) {
-      proto::Reception& r = kept.emplace_back();
+      proto::Reception& r = *kept.add_receptions();
       r.set_t_s(now_s);
       r.set_sender(p.sender());
       r.set_receiver(config_.robot);

@@ -73,8 +73,7 @@ private:
   proto::GenePacket next_packet();
   // What the transceiver keeps of `heard` at `now_s`, with a record each into `kept` if it has
   // a recorder.
-  void hear(double now_s, const std::vector<proto::GenePacket>& heard,
-            std::vector<proto::Reception>& kept);
+  void hear(double now_s, const std::vector<proto::GenePacket>& heard, proto::ReceptionBatch& kept);
   // World-polled: the genes scheduled before (or, inclusive, by) `t`, into pending_.
   void schedule_until(runtime::Time t, bool inclusive);
 
@@ -84,7 +83,6 @@ private:
   runtime::TimerId broadcast_ = 0;
   CollectedGenome collected_;
   std::vector<proto::GenePacket> received_;
-  std::vector<proto::Reception> kept_;
   bool world_polled_ = false;
   std::optional<runtime::Time> next_send_; // world-polled: the next gene's instant, if any
   std::vector<hal::TimedPacket> pending_;  // world-polled: sent, not yet taken by the world

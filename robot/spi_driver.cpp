@@ -20,16 +20,6 @@ std::array<float, sim::epuck::kControllerInputs> frame_activations(const hal::Fr
   return activation;
 }
 
-std::array<float, sim::epuck::kControllerInputs> frame_activations(const proto::SensorFrame& frame,
-                                                                   float full_scale_raw) {
-  return frame_activations(hal::frame_of(frame), full_scale_raw);
-}
-
-DriveStep drive_step(const sim::Genome& genome, const proto::SensorFrame& frame,
-                     const SpiDriverConfig& config) {
-  return drive_step(genome, hal::frame_of(frame), config);
-}
-
 DriveStep drive_step(const sim::Genome& genome, const hal::Frame& frame,
                      const SpiDriverConfig& config) {
   const auto activation = frame_activations(frame, config.activation_full_scale_raw);
@@ -45,7 +35,7 @@ DriveStep drive_step(const sim::Genome& genome, const hal::Frame& frame,
   return out;
 }
 
-proto::MotorCommand drive(const sim::Genome& genome, const proto::SensorFrame& frame,
+proto::MotorCommand drive(const sim::Genome& genome, const hal::Frame& frame,
                           const SpiDriverConfig& config) {
   return hal::to_proto(drive_step(genome, frame, config).command);
 }
@@ -72,10 +62,6 @@ void InstantiationMeter::cycle(const DriveStep& step, const hal::Frame& frame) {
   } else {
     truth_known_ = false;
   }
-}
-
-void InstantiationMeter::cycle(const DriveStep& step, const proto::SensorFrame& frame) {
-  cycle(step, hal::frame_of(frame));
 }
 
 proto::InstantiationRecord InstantiationMeter::finish(double t_end_s) const {

@@ -52,8 +52,6 @@ struct SpiDriverConfig {
 // robot the inputs it was evolved on, to the bit.
 std::array<float, sim::epuck::kControllerInputs> frame_activations(const hal::Frame& frame,
                                                                    float full_scale_raw);
-std::array<float, sim::epuck::kControllerInputs> frame_activations(const proto::SensorFrame& frame,
-                                                                   float full_scale_raw);
 
 // What the controller makes of one frame.
 struct DriveStep {
@@ -63,10 +61,8 @@ struct DriveStep {
 };
 DriveStep drive_step(const sim::Genome& genome, const hal::Frame& frame,
                      const SpiDriverConfig& config);
-DriveStep drive_step(const sim::Genome& genome, const proto::SensorFrame& frame,
-                     const SpiDriverConfig& config);
 // The wheel command alone.
-proto::MotorCommand drive(const sim::Genome& genome, const proto::SensorFrame& frame,
+proto::MotorCommand drive(const sim::Genome& genome, const hal::Frame& frame,
                           const SpiDriverConfig& config);
 
 // One instantiation's measurement, apart from the actor so that it is testable. V, dv and p are
@@ -81,7 +77,6 @@ public:
   InstantiationMeter(const proto::Instantiate& what, std::uint32_t robot, double t_start_s,
                      sim::FitnessReading reading, const hal::Truth* before);
   void cycle(const DriveStep& step, const hal::Frame& frame);
-  void cycle(const DriveStep& step, const proto::SensorFrame& frame);
   proto::InstantiationRecord finish(double t_end_s) const;
 
 private:

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cfloat>
 #include <cmath>
+#include <span>
 #include <stdexcept>
 #include <string>
 
@@ -524,18 +525,6 @@ ProximityReadings WorldPhysics::readings(std::uint32_t robot,
     }
   }
   return out;
-}
-
-void WorldPhysics::sense_range(std::uint32_t first, std::uint32_t last,
-                               std::span<ProximityReadings> out) const {
-  if (!(first <= last && last <= robots() && out.size() >= last - first)) {
-    throw std::invalid_argument("WorldPhysics::sense_range: robots " + std::to_string(first) +
-                                ".." + std::to_string(last) + " of " + std::to_string(robots()) +
-                                " into " + std::to_string(out.size()) + " readings");
-  }
-  for (std::uint32_t i = first; i < last; ++i) {
-    out[i - first] = sense(i);
-  }
 }
 
 void WorldPhysics::neighbours(std::uint32_t robot, float range_mm,

@@ -8,7 +8,6 @@
 // commands given); every random draw comes from a stream (seed, robot, world, counter).
 #include <array>
 #include <cstdint>
-#include <span>
 #include <vector>
 
 #include "adea/world_config.pb.h"
@@ -128,14 +127,10 @@ public:
   // there times the robot's sensor gain, plus Gaussian noise of s.d. table.noise_at(d) * raw *
   // sensor_noise_scale; clamped to [0, 4095] and rounded. The noise comes from the stream
   // (seed, robot, world, sensing | tick): the same state gives the same readings, whatever the
-  // order or number of calls.
+  // order or number of calls. Thread-safe: it only reads the world (its scratch is its own, each
+  // robot's noise its own stream), so calls may run concurrently with each other and with the
+  // other const members, though not with step() or set_pose(s).
   ProximityReadings sense(std::uint32_t robot) const;
-  // sense() of robots first..last-1 into out[0..last-first-1] (std::invalid_argument unless
-  // first <= last <= robots() and out holds last - first readings). Thread-safe: it reads the
-  // world and writes only `out` (its scratch is its own, each robot's noise its own stream), so
-  // calls on disjoint ranges may run concurrently with each other and with the other const
-  // members, though not with step() or set_pose(s).
-  void sense_range(std::uint32_t first, std::uint32_t last, std::span<ProximityReadings> out) const;
 
   // Robots (ascending ids, excluding `robot`) whose centres lie within `range_mm` of its centre.
   void neighbours(std::uint32_t robot, float range_mm, std::vector<std::uint32_t>& out) const;

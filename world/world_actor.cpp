@@ -49,13 +49,8 @@ void WorldActor::tick(runtime::Context& ctx) {
   carrier_.collect(config_.ports, medium_);
   carrier_.deliver(now_s, physics_, medium_, config_.ports);
   carrier_.run_receptions(now, config_.ports, kept_);
-  if (!kept_.empty() && config_.recorder) { // one message for the tick's receptions
-    proto::ReceptionBatch batch;
-    batch.mutable_receptions()->Reserve(static_cast<int>(kept_.size()));
-    for (auto& r : kept_) {
-      *batch.add_receptions() = std::move(r);
-    }
-    ctx.send(config_.recorder, std::move(batch));
+  if (kept_.receptions_size() > 0 && config_.recorder) { // one message for the tick's receptions
+    ctx.send(config_.recorder, std::move(kept_));        // cleared at the next tick
   }
   if (config_.on_tick) {
     config_.on_tick(now_s, physics_, carrier_.delivered());

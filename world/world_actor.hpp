@@ -33,7 +33,7 @@ struct WorldActorConfig {
   std::uint32_t poses_every = WorldRecordOptions{}.poses_every;
   // The world record's batches and the world-driven robots' receptions; empty: none are sent.
   runtime::ActorRef recorder;
-  TickObserver on_tick;       // empty: none
+  TickObserver on_tick; // empty: none
 };
 
 class WorldActor : public runtime::Actor {
@@ -52,7 +52,7 @@ private:
   sim::IrMedium medium_;
   IrCarrier carrier_;
   std::vector<sim::WheelSpeeds> commands_;
-  std::vector<proto::Reception> kept_; // a tick's receptions by world-driven robots
+  proto::ReceptionBatch kept_; // a tick's receptions by world-driven robots
 };
 
 } // namespace adea::world

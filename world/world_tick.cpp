@@ -42,8 +42,8 @@ void IrCarrier::run_transmissions(std::chrono::nanoseconds now, const Ports& por
 }
 
 void IrCarrier::run_receptions(std::chrono::nanoseconds now, const Ports& ports,
-                               std::vector<proto::Reception>& kept) {
-  kept.clear();
+                               proto::ReceptionBatch& kept) {
+  kept.Clear();
   for (const auto& port : ports) {
     port->run_receptions(now, kept);
   }

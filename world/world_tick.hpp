@@ -45,7 +45,7 @@ public:
   // heard, into `kept` (cleared first), in robot order.
   void run_transmissions(std::chrono::nanoseconds now, const Ports& ports);
   void run_receptions(std::chrono::nanoseconds now, const Ports& ports,
-                      std::vector<proto::Reception>& kept);
+                      proto::ReceptionBatch& kept);
   // What the last deliver() handed on.
   const std::vector<sim::IrDelivery>& delivered() const { return heard_; }
 

@@ -263,6 +263,10 @@ proto::SensorFrame frame(std::initializer_list<std::uint32_t> raw) {
   f.mutable_proximity()->Add(raw.begin(), raw.end());
   return f;
 }
+// The same frame as the driver takes it (hal::Frame).
+hal::Frame readings(std::initializer_list<std::uint32_t> raw) {
+  return hal::frame_of(frame(raw));
+}
 
 // The robot's inputs are the embedded model's activations of the same readings, bit for bit,
 // for every reading of the 12-bit converter and beyond it (a frame may carry any uint32): the
@@ -271,7 +275,8 @@ TEST(Drive, ActivatesEveryReadingAsTheModelDoes) {
   const auto bits = [](float f) { return std::bit_cast<std::uint32_t>(f); };
   for (const float full_scale : {500.0f, 4095.0f}) {
     for (std::uint32_t raw = 0; raw <= 4100; ++raw) {
-      const auto a = frame_activations(frame({raw, raw, raw, raw, raw, raw, raw, raw}), full_scale);
+      const auto a =
+          frame_activations(readings({raw, raw, raw, raw, raw, raw, raw, raw}), full_scale);
       const float model = sim::activation_of_raw(static_cast<float>(raw), full_scale);
       for (const float x : a) {
         ASSERT_EQ(bits(x), bits(model)) << "raw " << raw << ", full scale " << full_scale;
@@ -280,9 +285,9 @@ TEST(Drive, ActivatesEveryReadingAsTheModelDoes) {
   }
   // Inputs x1..x6 are ps7, ps6, ps5, ps0, ps1, ps2; a short frame reads 0 for what it lacks.
   const auto of = [](float raw) { return sim::activation_of_raw(raw, 500.0f); };
-  const auto a = frame_activations(frame({50, 100, 150, 0, 0, 200, 250}), 500.0f);
+  const auto a = frame_activations(readings({50, 100, 150, 0, 0, 200, 250}), 500.0f);
   EXPECT_EQ(a, (std::array<float, 6>{0.0f, of(250), of(200), of(50), of(100), of(150)}));
-  const auto top = frame_activations(frame({0xffffffffu, 0, 0, 0, 0, 0, 0, 0}), 500.0f);
+  const auto top = frame_activations(readings({0xffffffffu, 0, 0, 0, 0, 0, 0, 0}), 500.0f);
   EXPECT_EQ(top[3], 1.0f);
 }
 
@@ -293,7 +298,7 @@ TEST(Drive, HandComputedWheelSteps) {
   // left = 0.5 * 0.2 + 0.25 * -0.6 + 0.3 = 0.25 -> 250; right = -0.5 * 0.2 + 1 * -0.6 + 0.3 =
   // -0.4 -> -400.
   const sim::Genome g{0.4f, 0.9f, 0.9f, -0.6f, 0.9f, 0.9f, 0.5f, 0.25f, -0.5f, 1.0f};
-  const auto c = drive(g, frame({1000, 0, 0, 4095, 4095, 0, 0, 250}), paper_config());
+  const auto c = drive(g, readings({1000, 0, 0, 4095, 4095, 0, 0, 250}), paper_config());
   EXPECT_EQ(c.left_steps_s(), 250);
   EXPECT_EQ(c.right_steps_s(), -400);
 }
@@ -301,13 +306,13 @@ TEST(Drive, HandComputedWheelSteps) {
 TEST(Drive, ClampsAtFullSpeed) {
   // ps5 = 4095 -> x3 = 1: h1 = 1; left = 1 + 0.3 -> clamped 1 -> 1000; right = -1 + 0.3 = -0.7.
   const sim::Genome g{0, 0, 1.0f, 0, 0, 0, 1.0f, 0, -1.0f, 0};
-  const auto c = drive(g, frame({0, 0, 0, 0, 0, 4095, 0, 0}), paper_config());
+  const auto c = drive(g, readings({0, 0, 0, 0, 0, 4095, 0, 0}), paper_config());
   EXPECT_EQ(c.left_steps_s(), 1000);
   EXPECT_EQ(c.right_steps_s(), -700);
   // Both saturated the other way: ps0, ps1, ps2 = 600 -> x4 = x5 = x6 = 1, h2 = -3;
   // left = 1 * -3 + 0.3 -> -1 -> -1000; right = 0.5 * -3 + 0.3 = -1.2 -> -1 -> -1000.
   const sim::Genome n{0, 0, 0, -1.0f, -1.0f, -1.0f, 0, 1.0f, 0, 0.5f};
-  const auto d = drive(n, frame({600, 600, 600, 0, 0, 0, 0, 0}), paper_config());
+  const auto d = drive(n, readings({600, 600, 600, 0, 0, 0, 0, 0}), paper_config());
   EXPECT_EQ(d.left_steps_s(), -1000);
   EXPECT_EQ(d.right_steps_s(), -1000);
 }
@@ -317,13 +322,13 @@ TEST(Drive, RoundsToTheNearestStep) {
   // left = 0.99 * 0.347 + 0.3 = 0.64353 -> 643.53 -> 644 (not 643);
   // right = 0.3 * 0.347 + 0.3 = 0.4041 -> 404.1 -> 404.
   const sim::Genome g{0, 0, 0, 0, 0.5f, 0, 0, 0.99f, 0, 0.3f};
-  const auto c = drive(g, frame({0, 347, 0, 0, 0, 0, 0, 0}), paper_config());
+  const auto c = drive(g, readings({0, 347, 0, 0, 0, 0, 0, 0}), paper_config());
   EXPECT_EQ(c.left_steps_s(), 644);
   EXPECT_EQ(c.right_steps_s(), 404);
 }
 
 TEST(Drive, NoReadingsGivesTheBias) {
-  const auto c = drive(genome_a(), frame({0, 0, 0, 0, 0, 0, 0, 0}), paper_config());
+  const auto c = drive(genome_a(), readings({0, 0, 0, 0, 0, 0, 0, 0}), paper_config());
   EXPECT_EQ(c.left_steps_s(), 300);
   EXPECT_EQ(c.right_steps_s(), 300);
 }
@@ -372,12 +377,8 @@ TEST(SpiDriver, WheelsStandStillUntilInstantiatedThenFollowTheController) {
 
 // --- InstantiationMeter: what a robot measures of its instantiation -------------------------
 
-proto::WorldTruth truth(std::uint64_t contacts, std::uint64_t ticks, double distance) {
-  proto::WorldTruth t;
-  t.set_contacts(contacts);
-  t.set_contact_ticks(ticks);
-  t.set_distance_mm(distance);
-  return t;
+hal::Truth truth(std::uint64_t contacts, std::uint64_t ticks, double distance) {
+  return {contacts, ticks, distance};
 }
 
 TEST(InstantiationMeter, HandComputedWorldFitnessAndTheWorldsTruth) {
@@ -387,14 +388,15 @@ TEST(InstantiationMeter, HandComputedWorldFitnessAndTheWorldsTruth) {
   // Frame b (Drive.HandComputedWheelSteps): left 0.25, right -0.4; V = 0.325, dv = 0.325, p = 1.
   // Averages: V = 0.3125, dv = 0.2125, p = 0.75;
   // F = 0.3125 (1 - sqrt(0.2125)) (1 - 0.75) = 0.0421111...
-  proto::SensorFrame a = frame({0, 0, 0, 0, 0, 0, 0, 250});
-  proto::SensorFrame b = frame({1000, 0, 0, 4095, 4095, 0, 0, 250});
-  *a.mutable_truth() = truth(2, 5, 103.0);
-  *b.mutable_truth() = truth(3, 6, 107.5);
+  hal::Frame a = readings({0, 0, 0, 0, 0, 0, 0, 250});
+  hal::Frame b = readings({1000, 0, 0, 4095, 4095, 0, 0, 250});
+  a.has_truth = b.has_truth = true;
+  a.truth = truth(2, 5, 103.0);
+  b.truth = truth(3, 6, 107.5);
   proto::Instantiate what = instantiate(g);
   what.set_generation(7);
   what.set_embedded_utility(0.25f);
-  const hal::Truth before = hal::truth_of(truth(2, 5, 100.0));
+  const hal::Truth before = truth(2, 5, 100.0);
   InstantiationMeter meter(what, 4, 12.0, sim::FitnessReading::product_of_averages, &before);
   meter.cycle(drive_step(g, a, paper_config()), a);
   meter.cycle(drive_step(g, b, paper_config()), b);
@@ -425,9 +427,10 @@ TEST(InstantiationMeter, HandComputedWorldFitnessAndTheWorldsTruth) {
 
 TEST(InstantiationMeter, TheWorldsPartIsUnknownUnlessEveryFrameToldItConsistently) {
   const sim::Genome g = genome_a();
-  proto::SensorFrame told = frame({0, 0, 0, 0, 0, 0, 0, 0});
-  *told.mutable_truth() = truth(1, 1, 50.0);
-  const proto::SensorFrame silent = frame({0, 0, 0, 0, 0, 0, 0, 0});
+  hal::Frame told = readings({0, 0, 0, 0, 0, 0, 0, 0});
+  told.has_truth = true;
+  told.truth = truth(1, 1, 50.0);
+  const hal::Frame silent = readings({0, 0, 0, 0, 0, 0, 0, 0});
   const auto reading = sim::FitnessReading::product_of_averages;
   { // an e-puck: no frame tells
     InstantiationMeter m(instantiate(g), 0, 0.0, reading, nullptr);
@@ -441,7 +444,7 @@ TEST(InstantiationMeter, TheWorldsPartIsUnknownUnlessEveryFrameToldItConsistentl
     EXPECT_FALSE(m.finish(1.0).has_world());
   }
   { // the counters went back (a restarted world)
-    const hal::Truth before = hal::truth_of(truth(5, 9, 80.0));
+    const hal::Truth before = truth(5, 9, 80.0);
     InstantiationMeter m(instantiate(g), 0, 0.0, reading, &before);
     m.cycle(drive_step(g, told, paper_config()), told);
     EXPECT_FALSE(m.finish(1.0).has_world());

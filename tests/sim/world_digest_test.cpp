@@ -2,7 +2,7 @@
 // digest of every pose, contact, reading, neighbour list and IR delivery, tick by tick. The
 // digests were taken from the straightforward implementation (one grid query per sensor, a
 // vector per grid cell) before the world was made fast, and taken again once when its Gaussian
-// noise went to pairs from Marsaglia's polar method (Rng::normal_pair, issue 18); any change to a
+// noise went to pairs from Marsaglia's polar method (Rng::normal_pair, commit 8d30782); any change to a
 // result bit, to the order of random draws or to the order of contacts changes them. If a change of
 // results is intended, take the new digests from the failure messages and say so in the commit.
 #include <algorithm>

@@ -50,16 +50,13 @@ ProximityReadings reference_sense(const WorldPhysics& w, std::uint64_t seed, std
   return out;
 }
 
-// Compares every robot's readings, one by one and through sense_range(); returns how many
-// sensors read something (so that a test can check it looked at anything).
+// Compares every robot's readings; returns how many sensors read something (so that a test can
+// check it looked at anything).
 int expect_reference_readings(const WorldPhysics& w, std::uint64_t seed, const char* what) {
-  std::vector<ProximityReadings> all(w.robots());
-  w.sense_range(0, w.robots(), all);
   int seen = 0;
   for (std::uint32_t i = 0; i < w.robots(); ++i) {
     const ProximityReadings expected = reference_sense(w, seed, i);
     EXPECT_EQ(w.sense(i), expected) << what << ": robot " << i << " at tick " << w.tick();
-    EXPECT_EQ(all[i], expected) << what << ": sense_range, robot " << i;
     seen += static_cast<int>(
         std::count_if(expected.begin(), expected.end(), [](std::uint16_t v) { return v != 0; }));
   }
@@ -167,16 +164,6 @@ TEST(WorldSenseReference, CrowdedDrivenRunsReadAsTheAllPairsReference) {
     }
     EXPECT_GT(seen, 1000);
   }
-}
-
-TEST(WorldSenseReference, SenseRangeChecksItsArguments) {
-  const WorldPhysics w(params(600.0f), 4, 1);
-  std::vector<ProximityReadings> out(4);
-  EXPECT_NO_THROW(w.sense_range(1, 3, std::span(out).first(2)));
-  EXPECT_NO_THROW(w.sense_range(4, 4, {}));
-  EXPECT_THROW(w.sense_range(1, 3, std::span(out).first(1)), std::invalid_argument);
-  EXPECT_THROW(w.sense_range(3, 2, out), std::invalid_argument);
-  EXPECT_THROW(w.sense_range(0, 5, out), std::invalid_argument);
 }
 
 } // namespace
